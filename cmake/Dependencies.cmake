@@ -1,0 +1,24 @@
+# Every dependency comes from a Debian 12 package (see run.sh for the list).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)                       # Boost::headers (Boost.Math is header-only)
+find_package(GSL REQUIRED)                              # GSL::gsl
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode)  # SUNDIALS::cvode (serial vector + dense solver inside)
+find_package(HDF5 REQUIRED COMPONENTS C)                # hdf5::hdf5 (wrapped below)
+find_package(OpenMP REQUIRED COMPONENTS CXX)            # OpenMP::OpenMP_CXX
+find_package(fmt REQUIRED)                              # fmt::fmt
+find_package(CLI11 REQUIRED CONFIG)                     # CLI11::CLI11
+find_package(tomlplusplus REQUIRED CONFIG)              # tomlplusplus::tomlplusplus
+# Random123 is header-only and ships no CMake config.
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+add_library(janssen_random123 INTERFACE)
+if(NOT RANDOM123_INCLUDE_DIR STREQUAL "/usr/include")
+  target_include_directories(janssen_random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
+endif()
+install(TARGETS janssen_random123 EXPORT JanssenTargets)
+# HDF5 is wrapped in an exported interface target holding the found library paths, so that a
+# downstream project needs neither FindHDF5 nor the C language enabled to link janssen::md.
+add_library(janssen_hdf5 INTERFACE)
+target_include_directories(janssen_hdf5 SYSTEM INTERFACE $<BUILD_INTERFACE:${HDF5_C_INCLUDE_DIRS}>)
+target_link_libraries(janssen_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+target_compile_definitions(janssen_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
+install(TARGETS janssen_hdf5 EXPORT JanssenTargets)

@@ -1,0 +1,16 @@
+# janssen::estimation: the paper's section-4 procedure (plain arrays in, estimates out).
+add_library(janssen_estimation
+  src/units.cpp
+)
+add_library(janssen::estimation ALIAS janssen_estimation)
+set_target_properties(janssen_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME janssen_estimation)
+target_include_directories(janssen_estimation PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(janssen_estimation
+  PUBLIC janssen::core
+  PRIVATE Boost::headers GSL::gsl Eigen3::Eigen)
+janssen_warnings(janssen_estimation)
+install(TARGETS janssen_estimation EXPORT JanssenTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/janssen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

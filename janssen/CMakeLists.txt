@@ -1,0 +1,17 @@
+# janssen::core: the model (parameters, closed forms) and its Monte Carlo solvers.
+add_library(janssen_core
+  src/check.cpp
+  src/noise_parameters.cpp
+)
+add_library(janssen::core ALIAS janssen_core)
+set_target_properties(janssen_core PROPERTIES EXPORT_NAME core OUTPUT_NAME janssen_core)
+target_include_directories(janssen_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(janssen_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE Boost::headers SUNDIALS::cvode janssen_random123 OpenMP::OpenMP_CXX)
+janssen_warnings(janssen_core)
+install(TARGETS janssen_core EXPORT JanssenTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/janssen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# One command per job on a fresh Debian 12 machine: installs what is missing, configures, builds, runs.
+#   ./run.sh test       build and run the test suite (ctest, long validation runs excluded)
+#   ./run.sh pipeline   build and run the main job on the built-in `quick` scene into out/quick/
+#   ./run.sh bench      build and run the benchmark programs (figures for docs/benchmarks.md)
+#   ./run.sh validate   build and run the long validation runs (ctest -L long)
+# Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra configure flags).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+
+PACKAGES=(cmake g++ ninja-build pkg-config libeigen3-dev libboost-dev libsundials-dev libgsl-dev libhdf5-dev
+          catch2 librandom123-dev libtomlplusplus-dev libcli11-dev libfmt-dev libbenchmark-dev
+          python3 python3-mpmath python3-matplotlib python3-h5py python3-numpy)
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+
+usage() { sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; }
+
+install_packages() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "run.sh: missing Debian packages; install them with:" >&2
+    echo "  sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "run.sh: installing ${missing[*]}"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+configure_and_build() {
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" ${CMAKE_ARGS:-}
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+cmd=${1:-}
+[ $# -gt 0 ] && shift
+case "$cmd" in
+  test)
+    install_packages "${PACKAGES[@]}"
+    configure_and_build -DJANSSEN_LONG_TESTS=OFF
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE long "$@"
+    ;;
+  validate)
+    install_packages "${PACKAGES[@]}"
+    configure_and_build -DJANSSEN_LONG_TESTS=ON
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -L long "$@"
+    ;;
+  pipeline)
+    install_packages "${PACKAGES[@]}"
+    configure_and_build
+    if "$BUILD_DIR/bin/janssen" pipeline --help >/dev/null 2>&1; then
+      "$BUILD_DIR/bin/janssen" pipeline --scene quick --out out/quick "$@"
+    else
+      echo "run.sh pipeline: the DEM-to-estimate pipeline (issue 7) is not built yet."
+      echo "What runs so far: the closed-form moments at the paper's e = 1.21 point (kappa = 0.297, lambda = 6.577):"
+      printf 'lambda,kappa,x,dx,h\n6.577162629757786,0.297,1,0.5,0.5\n6.577162629757786,0.297,5,0.5,0.5\n6.577162629757786,0.297,10,0.5,0.5\n6.577162629757786,0.297,20,0.5,0.5\n' \
+        > "$BUILD_DIR/paper_point.csv"
+      "$BUILD_DIR/bin/janssen" moments --input "$BUILD_DIR/paper_point.csv"
+    fi
+    ;;
+  bench)
+    install_packages "${PACKAGES[@]}" lammps
+    configure_and_build -DJANSSEN_BUILD_BENCHMARKS=ON
+    for b in "$BUILD_DIR"/bench/*_benchmark; do
+      [ -x "$b" ] || continue
+      echo "== $b"
+      "$b"
+    done
+    ;;
+  *)
+    usage
+    [ -z "$cmd" ] || { echo "run.sh: unknown command '$cmd'" >&2; exit 2; }
+    exit 2
+    ;;
+esac

@@ -1,0 +1,29 @@
+# Catch2 2.13 tests. Default `ctest` runs everything registered here except tests labelled `long`,
+# which exist only when configured with -DJANSSEN_LONG_TESTS=ON (run them with `ctest -L long`).
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# janssen_add_catch_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+function(janssen_add_catch_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE JANSSEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             JANSSEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+janssen_add_catch_test(test_janssen_parameters
+  SOURCES janssen/test_noise_parameters.cpp
+  LIBS janssen::core LABELS janssen)
+
+# A downstream project: installs this build into a scratch prefix, then configures, builds and
+# runs tests/consumer (whose main.cpp is the README's usage example) with find_package(Janssen).
+add_test(NAME consumer_project_builds_against_installed_tree
+  COMMAND ${CMAKE_COMMAND}
+    -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer_project_builds_against_installed_tree PROPERTIES LABELS "install" TIMEOUT 600)

@@ -1,0 +1,21 @@
+# The programs users run: the `janssen` command line, validate_moments, benchmarks, plot scripts.
+configure_file(src/janssen_version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/janssen_version.hpp @ONLY)
+
+# Command implementations, shared by the `janssen` executable and the tests of tests/validation.
+add_library(janssen_cli STATIC
+  src/cli_common.cpp
+)
+target_include_directories(janssen_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(janssen_cli PUBLIC janssen::core janssen::estimation janssen::md CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
+janssen_warnings(janssen_cli)
+
+add_executable(janssen_cli_main src/main.cpp)
+set_target_properties(janssen_cli_main PROPERTIES OUTPUT_NAME janssen RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(janssen_cli_main PRIVATE janssen_cli)
+janssen_warnings(janssen_cli_main)
+install(TARGETS janssen_cli_main RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(JANSSEN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

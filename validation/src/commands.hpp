@@ -1,0 +1,10 @@
+#pragma once
+// Each subcommand of the `janssen` program lives in its own cmd_<name>.cpp and registers itself
+// here. A command's callback throws on error; main() turns the exception into a message on stderr
+// and exit code 1 (2 for command-line usage errors).
+#include <CLI/CLI.hpp>
+
+namespace janssen::cli {
+
+
+}  // namespace janssen::cli
