@@ -3,6 +3,12 @@ add_library(janssen_core
   src/check.cpp
   src/noise_parameters.cpp
 )
+# Closed forms.
+target_sources(janssen_core PRIVATE
+)
+# Monte Carlo: random streams, gamma variates, path solvers, estimators.
+target_sources(janssen_core PRIVATE
+)
 add_library(janssen::core ALIAS janssen_core)
 set_target_properties(janssen_core PROPERTIES EXPORT_NAME core OUTPUT_NAME janssen_core)
 target_include_directories(janssen_core PUBLIC

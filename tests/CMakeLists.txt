@@ -8,16 +8,19 @@ function(janssen_add_catch_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${T_LIBS})
-  target_compile_definitions(${name} PRIVATE JANSSEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  target_compile_definitions(${name} PRIVATE JANSSEN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
                                              JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              JANSSEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   catch_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-janssen_add_catch_test(test_janssen_parameters
-  SOURCES janssen/test_noise_parameters.cpp
-  LIBS janssen::core LABELS janssen)
+# One folder per area, each with its own CMakeLists.txt.
+add_subdirectory(janssen)      # closed forms, parameters
+add_subdirectory(montecarlo)   # random streams, gamma variates, path solvers
+add_subdirectory(estimation)
+add_subdirectory(md)
+add_subdirectory(validation)   # the command line and programs
 
 # A downstream project: installs this build into a scratch prefix, then configures, builds and
 # runs tests/consumer (whose main.cpp is the README's usage example) with find_package(Janssen).

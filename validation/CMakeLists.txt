@@ -5,6 +5,21 @@ configure_file(src/janssen_version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/
 add_library(janssen_cli STATIC
   src/cli_common.cpp
 )
+# `janssen moments`
+target_sources(janssen_cli PRIVATE
+)
+# `janssen simulate`
+target_sources(janssen_cli PRIVATE
+)
+# `janssen estimate`
+target_sources(janssen_cli PRIVATE
+)
+# `janssen fill`, `janssen measure`
+target_sources(janssen_cli PRIVATE
+)
+# `janssen pipeline`
+target_sources(janssen_cli PRIVATE
+)
 target_include_directories(janssen_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(janssen_cli PUBLIC janssen::core janssen::estimation janssen::md CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 janssen_warnings(janssen_cli)

@@ -1,0 +1,3 @@
+janssen_add_catch_test(test_janssen_parameters
+  SOURCES test_noise_parameters.cpp
+  LIBS janssen::core LABELS janssen)
