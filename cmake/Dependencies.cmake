@@ -8,6 +8,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)            # OpenMP::OpenMP_CXX
 find_package(fmt REQUIRED)                              # fmt::fmt
 find_package(CLI11 REQUIRED CONFIG)                     # CLI11::CLI11
 find_package(tomlplusplus REQUIRED CONFIG)              # tomlplusplus::tomlplusplus
+find_package(nlohmann_json 3 REQUIRED)                  # nlohmann_json::nlohmann_json (reading JSON results)
 # Random123 is header-only and ships no CMake config.
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(janssen_random123 INTERFACE)
