@@ -8,6 +8,12 @@ target_sources(janssen_core PRIVATE
 )
 # Monte Carlo: random streams, gamma variates, path solvers, estimators.
 target_sources(janssen_core PRIVATE
+  src/mc/random.cpp
+  src/mc/solver.cpp
+  src/mc/jump_series.cpp
+  src/mc/grid.cpp
+  src/mc/cvode.cpp
+  src/mc/estimators.cpp
 )
 add_library(janssen::core ALIAS janssen_core)
 set_target_properties(janssen_core PROPERTIES EXPORT_NAME core OUTPUT_NAME janssen_core)

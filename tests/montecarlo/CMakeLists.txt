@@ -1,1 +1,10 @@
-# Tests of this area are added here.
+# Random streams, gamma variates, path solvers, estimators (janssen::mc).
+janssen_add_catch_test(test_montecarlo_random
+  SOURCES test_random.cpp
+  LIBS janssen::core Boost::headers LABELS montecarlo)
+janssen_add_catch_test(test_montecarlo_solvers
+  SOURCES test_solvers.cpp
+  LIBS janssen::core Boost::headers LABELS montecarlo)
+janssen_add_catch_test(test_montecarlo_stress
+  SOURCES test_stress.cpp
+  LIBS janssen::core LABELS montecarlo)

@@ -1,0 +1,111 @@
+#pragma once
+// Ensemble estimators with standard errors, a stopping rule, Richardson extrapolation and
+// multilevel Monte Carlo. Paths are simulated in chunks of `chunk_paths` (OpenMP over chunks);
+// every sample is stored by path index and statistics are formed serially in path order, so a
+// run gives bit-identical results for any thread count.
+//
+// Estimators over N paths (x_i = S_i(x), w_i = M_h,i(x) = 1 - (S_i(x+h) - S_i(x))/h):
+//   mean  m = (1/N) sum x_i;                         var   s2 = sum (x_i - m)^2 / (N - 1);
+//   cov   sum (x_i - m_x)(y_i - m_y) / (N - 1);      raw   (1/N) sum x_i^n;
+//   window mean/variance: mean/var of w_i.
+// Standard errors by the influence function psi_i of each estimator (x_i - m for the mean,
+// (x_i - m)^2 - s2 for the variance, (x_i - m_x)(y_i - m_y) - c for the covariance):
+//   SE = sd(psi) / sqrt(N)  (for the variance this is sqrt((m4 - m2^2) / N)).
+// Quantiles: order statistic x_(ceil(N p)); distribution-free interval from the ranks
+// N p -+ z sqrt(N p (1 - p)), z the normal quantile of (1 + confidence)/2.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "janssen/mc/grid.hpp"
+#include "janssen/mc/solver.hpp"
+#include "janssen/noise_parameters.hpp"
+
+namespace janssen::mc {
+
+struct Estimate {
+  double value = 0;
+  double se = 0;  // standard error
+};
+
+struct QuantileEstimate {
+  double level = 0;  // p
+  double value = 0;  // sample p-quantile
+  double lower = 0, upper = 0;  // confidence interval
+};
+
+enum class StopReason { target_reached, budget_exhausted };
+const char* to_string(StopReason reason);
+
+enum class TargetQuantity { mean, variance };  // SE checked by the stopping rule
+
+struct MomentRequest {
+  std::vector<double> depths;           // finite > 0
+  double window = 0;                    // h of M_h(x) at each depth; 0 = no window estimates
+  int max_raw_moment = 0;               // E S^n, n = 1..max_raw_moment (0..8)
+  bool covariance = false;              // Cov[S(x_i), S(x_j)], i < j
+  std::vector<double> quantile_levels;  // in (0, 1); not available from multilevel runs
+  double confidence = 0.95;             // of the quantile intervals, in (0, 1)
+  void validate() const;                // std::invalid_argument naming the field
+  // Depths the solver must observe: depths and depths + window.
+  std::vector<double> observation_depths() const;
+};
+
+struct RunOptions {
+  std::uint64_t seed = 1;
+  int threads = 1;                     // OpenMP threads, >= 1
+  std::uint64_t max_paths = 100000;    // path budget (>= 2)
+  // Stop as soon as the largest SE over the depths of the target quantity (relative to
+  // |estimate| when target_relative) is <= target_se; 0 = run the whole budget.
+  double target_se = 0;
+  bool target_relative = false;
+  TargetQuantity target = TargetQuantity::mean;
+  std::uint64_t chunk_paths = 1024;    // paths per work item (>= 1)
+  void validate() const;
+};
+
+struct MonteCarloResult {
+  std::string solver;
+  std::vector<double> depths;
+  double window = 0;
+  std::vector<Estimate> mean, variance, window_mean, window_variance;  // [depth]
+  std::vector<std::vector<Estimate>> covariance;                        // [i][j], symmetric
+  std::vector<std::vector<Estimate>> raw_moments;                       // [n - 1][depth]
+  std::vector<std::vector<QuantileEstimate>> quantiles;                 // [depth][level]
+  std::uint64_t paths = 0;                    // total over levels for multilevel
+  std::vector<std::uint64_t> level_paths;     // multilevel: paths per level
+  double bias_estimate = 0;                   // multilevel: |top-level correction| (first order)
+  StopReason reason = StopReason::budget_exhausted;
+  std::string message;                        // one line: why the run stopped
+};
+
+// Plain Monte Carlo with any path solver (built for request.observation_depths() or a superset).
+MonteCarloResult run_monte_carlo(const PathSolver& solver, const MomentRequest& request,
+                                 const RunOptions& options);
+
+// Richardson extrapolation of the grid scheme: every estimate is 2 theta(d/2) - theta(d) from
+// coupled paths (grid.solve_path_coupled); bias O(d^2). Quantiles are those of the d/2 level.
+MonteCarloResult run_richardson(const GridSolver& grid, const MomentRequest& request,
+                                const RunOptions& options);
+
+struct MlmcOptions {
+  double coarse_cell = 0.5;            // level-0 cell size d_0; level l uses d_0 / 2^l
+  double target_rmse = 0;              // > 0: adaptive levels and samples (Giles); 0: fixed
+                                       //   min_levels levels sharing options.max_paths
+  TargetQuantity target = TargetQuantity::variance;  // quantity whose RMSE drives the run, at
+                                                     //   the deepest requested depth
+  int min_levels = 3;                  // >= 2
+  int max_levels = 12;                 // >= min_levels
+  std::uint64_t pilot_paths = 2000;    // first paths on every new level
+  void validate() const;
+};
+
+// Multilevel Monte Carlo of the grid scheme: level l estimates E[F(S_l) - F(S_{l-1})] from
+// coupled paths (coarse increments = sums of fine ones). Functionals are centred on level-0
+// means; variances and covariances are combined from level sums with delta-method SEs.
+// Stops when the estimated RMSE (sqrt(sum V_l / N_l + bias^2)) is below target_rmse
+// (reason target_reached) or the path budget options.max_paths is spent (budget_exhausted).
+MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& request,
+                          const MlmcOptions& mlmc, const RunOptions& options);
+
+}  // namespace janssen::mc

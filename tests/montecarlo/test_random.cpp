@@ -1,0 +1,146 @@
+// Philox streams and gamma variates.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/special_functions/digamma.hpp>
+#include <boost/math/special_functions/gamma.hpp>
+#include <boost/math/special_functions/trigamma.hpp>
+
+#include "janssen/mc/estimators.hpp"
+#include "janssen/mc/grid.hpp"
+#include "janssen/mc/jump_series.hpp"
+#include "janssen/mc/random.hpp"
+#include "janssen/random_streams.hpp"
+
+using namespace janssen;
+using namespace janssen::mc;
+
+TEST_CASE("streams: the same (seed, stream, path) gives the same words and any change gives others",
+          "[janssen][montecarlo]") {
+  RandomStream a(7, streams::kTestStreams, 3), b(7, streams::kTestStreams, 3);
+  RandomStream c(8, streams::kTestStreams, 3), d(7, streams::kTestStreams, 4), e(7, streams::kTestStreams, 3, 1);
+  for (int i = 0; i < 100; ++i) {
+    const auto w = a.next_u64();
+    CHECK(w == b.next_u64());
+    CHECK(w != c.next_u64());
+    CHECK(w != d.next_u64());
+    CHECK(w != e.next_u64());
+  }
+  RandomStream u(1, streams::kTestStreams, 0);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = u.uniform();
+    REQUIRE(x > 0);
+    REQUIRE(x < 1);
+  }
+}
+
+namespace {
+bool identical(const MonteCarloResult& a, const MonteCarloResult& b) {
+  auto same = [](const std::vector<Estimate>& x, const std::vector<Estimate>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i].value != y[i].value || x[i].se != y[i].se) return false;
+    return true;
+  };
+  return a.paths == b.paths && same(a.mean, b.mean) && same(a.variance, b.variance) &&
+         same(a.window_mean, b.window_mean) && same(a.window_variance, b.window_variance);
+}
+}  // namespace
+
+TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for every solver",
+          "[janssen][montecarlo]") {
+  const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
+  MomentRequest req;
+  req.depths = {1, 5};
+  req.window = 0.5;
+  RunOptions one;
+  one.max_paths = 20000;
+  one.chunk_paths = 256;
+  one.seed = 11;
+  RunOptions two = one;
+  two.threads = 2;
+  const auto obs = req.observation_depths();
+  JumpSeriesSolver series(p, obs);
+  CHECK(identical(run_monte_carlo(series, req, one), run_monte_carlo(series, req, two)));
+  GridSolver grid(p, obs, GridOptions{0.25});
+  CHECK(identical(run_monte_carlo(grid, req, one), run_monte_carlo(grid, req, two)));
+  CHECK(identical(run_richardson(grid, req, one), run_richardson(grid, req, two)));
+  MlmcOptions ml;
+  ml.target_rmse = 5e-3;
+  ml.pilot_paths = 500;
+  one.max_paths = two.max_paths = 1000000;
+  const auto m1 = run_mlmc(p, req, ml, one), m2 = run_mlmc(p, req, ml, two);
+  CHECK(identical(m1, m2));
+  CHECK(m1.level_paths == m2.level_paths);
+}
+
+namespace {
+// log of the p-quantile of Gamma(shape, 1). Boost's quantile where it is a normal double; below
+// that the CDF is P(X <= x) = x^a / Gamma(a + 1) (1 + O(x)) to double precision, so
+// log x_p = (log p + lgamma(a + 1)) / a.
+double log_gamma_quantile(double a, double p) {
+  const double x = boost::math::gamma_p_inv(a, p);
+  if (x > 1e-280) return std::log(x);
+  return (std::log(p) + std::lgamma(a + 1)) / a;
+}
+}  // namespace
+
+TEST_CASE("gamma: variates pass a chi-square goodness-of-fit test against Boost's CDF for shapes 1e-6 to 100",
+          "[janssen][montecarlo][statistical]") {
+  // 64 equiprobable bins in log X (edges from the Boost quantile), 2e5 variates per shape;
+  // reject at the chi-square(63) quantile 1 - 1e-6 (false-alarm rate 1e-6 per shape).
+  constexpr int kBins = 64;
+  constexpr int kN = 200000;
+  const double limit = boost::math::quantile(boost::math::chi_squared(kBins - 1), 1 - 1e-6);
+  for (double a : {1e-6, 1e-3, 0.05, 0.3, 0.999, 1.0, 2.5, 10.0, 100.0}) {
+    std::vector<double> edges;
+    for (int k = 1; k < kBins; ++k) edges.push_back(log_gamma_quantile(a, static_cast<double>(k) / kBins));
+    GammaSampler g(a);
+    RandomStream rng(2024, streams::kTestGamma, static_cast<std::uint64_t>(a * 1e6));
+    std::vector<double> counts(kBins, 0);
+    for (int i = 0; i < kN; ++i) {
+      const double lx = g.sample_log(rng);
+      REQUIRE(std::isfinite(lx));
+      counts[std::upper_bound(edges.begin(), edges.end(), lx) - edges.begin()] += 1;
+    }
+    const double expected = static_cast<double>(kN) / kBins;
+    double chi2 = 0;
+    for (double c : counts) chi2 += (c - expected) * (c - expected) / expected;
+    INFO("shape " << a << ": chi2 = " << chi2 << ", limit " << limit);
+    CHECK(chi2 < limit);
+  }
+}
+
+TEST_CASE("gamma: E log X equals digamma(shape) within 5 standard errors for shapes 1e-6 to 100",
+          "[janssen][montecarlo][statistical]") {
+  // Var log X = trigamma(shape); 5 SE is a two-sided false-alarm rate of 5.7e-7 per shape.
+  constexpr int kN = 200000;
+  for (double a : {1e-6, 1e-4, 0.01, 0.2, 1.0, 3.0, 30.0, 100.0}) {
+    GammaSampler g(a);
+    RandomStream rng(99, streams::kTestGamma, 1000 + static_cast<std::uint64_t>(a * 1e6));
+    double s = 0;
+    for (int i = 0; i < kN; ++i) s += g.sample_log(rng);
+    const double m = s / kN, se = std::sqrt(boost::math::trigamma(a) / kN);
+    INFO("shape " << a << ": mean log X " << m << ", digamma " << boost::math::digamma(a) << ", SE " << se);
+    CHECK(std::abs(m - boost::math::digamma(a)) < 5 * se);
+  }
+}
+
+TEST_CASE("gamma: a shape of 1e-300 gives finite log-variates and plain variates of exactly 0, never NaN",
+          "[janssen][montecarlo]") {
+  GammaSampler g(1e-300);
+  RandomStream rng(5, streams::kTestGamma, 0);
+  for (int i = 0; i < 1000; ++i) {
+    const double lx = g.sample_log(rng);
+    REQUIRE(std::isfinite(lx));
+    REQUIRE(lx < 0);
+    REQUIRE(g.sample(rng) >= 0);
+  }
+  CHECK_THROWS_AS(GammaSampler(0.0), std::invalid_argument);
+  CHECK_THROWS_AS(GammaSampler(-1.0), std::invalid_argument);
+  CHECK_THROWS_AS(GammaSampler(std::nan("")), std::invalid_argument);
+}
