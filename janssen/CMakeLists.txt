@@ -5,6 +5,7 @@ add_library(janssen_core
 )
 # Closed forms.
 target_sources(janssen_core PRIVATE
+  src/moments.cpp
 )
 # Monte Carlo: random streams, gamma variates, path solvers, estimators.
 target_sources(janssen_core PRIVATE

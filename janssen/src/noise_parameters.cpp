@@ -9,7 +9,16 @@ namespace janssen {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// lambda log1p(u) in long double: no overflow of a = kappa lambda for huge lambda, no overflow of
+// 1/lambda or 1/(lambda (lambda + 2)) for tiny lambda, and about 1e-19 relative accuracy.
+long double lambda_log1p(long double lambda, long double u) { return lambda * std::log1p(u); }
+
+void split(long double v, double& hi, double& lo) {
+  hi = static_cast<double>(v);
+  lo = static_cast<double>(v - static_cast<long double>(hi));
 }
+}  // namespace
 
 NoiseParameters::NoiseParameters(double kappa, double intensity, double lambda)
     : kappa_(kappa), intensity_(intensity), lambda_(lambda), deterministic_(std::isinf(lambda)) {
@@ -21,10 +30,11 @@ NoiseParameters::NoiseParameters(double kappa, double intensity, double lambda)
     d_ = 0;
   } else {
     shape_rate_ = kappa_ * lambda_;
-    p1_ = shape_rate_ * std::log1p(1 / lambda_);
-    p2_ = shape_rate_ * std::log1p(2 / lambda_);
-    p21_ = shape_rate_ * std::log1p(1 / (lambda_ + 1));
-    d_ = shape_rate_ * std::log1p(1 / (lambda_ * (lambda_ + 2)));
+    const long double k = kappa_, l = lambda_;
+    split(k * lambda_log1p(l, 1 / l), p1_, p1_lo_);
+    split(k * lambda_log1p(l, 2 / l), p2_, p2_lo_);
+    p21_ = static_cast<double>(k * lambda_log1p(l, 1 / (l + 1)));
+    d_ = static_cast<double>(k * lambda_log1p(l, 1 / (l * (l + 2))));
   }
 }
 
@@ -53,7 +63,9 @@ NoiseParameters NoiseParameters::from_paper(double kappa_K, double I_K, double m
 
 double NoiseParameters::laplace_exponent(double q) const {
   check::nonnegative("janssen::NoiseParameters::laplace_exponent", "q", q);
-  return deterministic_ ? kappa_ * q : shape_rate_ * std::log1p(q / lambda_);
+  if (deterministic_) return kappa_ * q;
+  const long double l = lambda_;
+  return static_cast<double>(kappa_ * lambda_log1p(l, q / l));
 }
 
 }  // namespace janssen

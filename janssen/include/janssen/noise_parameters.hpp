@@ -30,12 +30,18 @@ class NoiseParameters {
   double P2() const { return p2_; }    // Phi(2)
   double P21() const { return p21_; }  // Phi(2) - Phi(1) = a log1p(1 / (lambda + 1))
   double D() const { return d_; }      // 2 Phi(1) - Phi(2) = a log1p(1 / (lambda (lambda + 2))) >= 0
+  // Low-order parts: P1() + P1_lo() etc. equal the rates to about 1e-19 relative (the rates are
+  // evaluated in long double; on x86-64 a 64-bit mantissa). Used where an error of half an ulp in a
+  // rate is amplified, e.g. exp(-P1 dx) with P1 dx up to 500.
+  double P1_lo() const { return p1_lo_; }
+  double P2_lo() const { return p2_lo_; }
 
  private:
   NoiseParameters(double kappa, double intensity, double lambda);
   double kappa_, intensity_, lambda_, shape_rate_;
   bool deterministic_;
   double p1_, p2_, p21_, d_;
+  double p1_lo_ = 0, p2_lo_ = 0;
 };
 
 }  // namespace janssen

@@ -1,0 +1,331 @@
+// Closed-form moments of S(x) (paper eqs 10-16), evaluated stably; derivations in docs/theory.md.
+//
+// Every quantity that the printed formulas obtain by cancellation is computed here as a sum of
+// nonnegative terms:
+// - the variance for P1 x < kChainBelow and the window-variance increment V(x+h) - V(x) for
+//   P1 h < kChainBelow come from the exponential of a lower-bidiagonal "chain" matrix whose
+//   off-diagonal entries are >= 0; after shifting the diagonal by its most negative entry every
+//   Taylor term is >= 0, so the series has no cancellation;
+// - raw moments use the chain forward from S(0) = 0 while Phi(1) x is small, otherwise
+//   E S^n = E S(inf)^n - R_n(x) with R >= 0 the solution of the same chain started from the
+//   asymptotic moments (a sum of nonnegative terms no larger than half of E S(inf)^n).
+#include "janssen/moments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "janssen/check.hpp"
+
+namespace janssen {
+
+namespace {
+
+// P1 x (variance) or P1 h (window) below which the chain series is used; above it the D-form
+// has at most a 2.5-fold cancellation (docs/theory.md).
+constexpr double kChainBelow = 2.0;
+// Phi(1) x below which raw moments use the forward chain; above it E S(inf)^n - R_n(x) with
+// R_n <= E S(inf)^n / 2.
+constexpr double kMomentForwardBelow = 3.0;
+constexpr int kMaxOrder = 8;
+constexpr int kMaxStates = kMaxOrder + 1;
+
+// psi(c, x) = (1 - exp(-c x)) / c, = x for c = 0.
+inline double psi(double c, double x) { return c > 0 ? -std::expm1(-c * x) / c : x; }
+
+// exp(-(hi + lo) t) with the product (hi + lo) t formed to about 1e-19 relative, so that a
+// rate error of half an ulp is not amplified by a large t.
+inline double exp_neg(double hi, double lo, double t) {
+  const double p = hi * t;
+  const double e = std::fma(hi, t, -p) + lo * t;
+  const double r = std::exp(-p);
+  return r - r * e;
+}
+
+// y = sum_m (t B)^m v / m!, the Taylor series of exp(t B) v, for the n x n lower-bidiagonal B
+// with diagonal b[j] >= 0 and sub-diagonal k[j] = B(j, j-1) >= 0 (k[0] unused), v >= 0. All
+// terms are >= 0. Stops once m >= n + t max(b) and every component's term is below 2^-56 of
+// its sum.
+template <class Real>
+void chain_taylor(int n, const Real* b, const Real* k, Real t, const Real* v, Real* y) {
+  Real term[kMaxStates];
+  Real bmax = 0;
+  for (int j = 0; j < n; ++j) {
+    term[j] = v[j];
+    y[j] = v[j];
+    bmax = std::max(bmax, b[j]);
+  }
+  const Real tol = Real(1.0 / 72057594037927936.0);  // 2^-56
+  const int m_min = n + static_cast<int>(t * bmax);
+  for (int m = 1; m < 100000; ++m) {
+    const Real c = t / m;
+    bool small = m >= m_min;
+    for (int j = n - 1; j >= 0; --j) {
+      term[j] = c * (j > 0 ? b[j] * term[j] + k[j] * term[j - 1] : b[j] * term[j]);
+      y[j] += term[j];
+      small = small && term[j] <= tol * y[j];
+    }
+    if (small) return;
+  }
+}
+
+void check_x(const char* fn, const char* name, double x) { check::positive(fn, name, x); }
+
+// Var S(x) by the chain on (1, E S, (E S)^2, V): diagonal -(0, P1, 2 P1, P2), couplings (1, 2, D).
+// Shifted by 2 P1 the diagonal is (2 P1, P1, 0, D) >= 0. Requires P1 x small (Taylor length).
+double variance_chain(const NoiseParameters& p, double x) {
+  const double b[4] = {2 * p.P1(), p.P1(), 0.0, p.D()};
+  const double k[4] = {0.0, 1.0, 2.0, p.D()};
+  const double v[4] = {1.0, 0.0, 0.0, 0.0};
+  double y[4];
+  chain_taylor(4, b, k, x, v, y);
+  return std::exp(-2 * p.P1() * x) * y[3];
+}
+
+// V(x) = (D / P1^2) [psi(P2, x) - 2 e^{-P1 x} psi(P21, x) + e^{-P2 x} psi(D, x)] (eq 11).
+double variance_dform(const NoiseParameters& p, double x) {
+  const double P1 = p.P1(), P2 = p.P2(), D = p.D();
+  const double bracket = psi(P2, x) - 2 * std::exp(-P1 * x) * psi(p.P21(), x) + std::exp(-P2 * x) * psi(D, x);
+  return D / (P1 * P1) * std::max(bracket, 0.0);
+}
+
+double variance_unchecked(const NoiseParameters& p, double x) {
+  if (p.deterministic()) return 0.0;
+  return p.P1() * x < kChainBelow ? variance_chain(p, x) : variance_dform(p, x);
+}
+
+// State of the window chain at depth x: (e^{-2 P1 x}, e^{-P1 x} E S(x), V'(x), V(x)). It solves
+// s' = A s with A lower bidiagonal, diagonal -(2 P1, P1, P2, 0), couplings (1, 2 D, 1), s(0) = e0.
+struct WindowState {
+  double s[4];
+};
+
+// Shifted diagonal (by 2 P1) and couplings of the window chain.
+void window_chain(const NoiseParameters& p, double* b, double* k) {
+  b[0] = 0.0;
+  b[1] = p.P1();
+  b[2] = p.D();
+  b[3] = 2 * p.P1();
+  k[0] = 0.0;
+  k[1] = 1.0;
+  k[2] = 2 * p.D();
+  k[3] = 1.0;
+}
+
+WindowState window_state(const NoiseParameters& p, double x) {
+  WindowState w{};
+  const double P1 = p.P1();
+  if (P1 * x < kChainBelow) {
+    double b[4], k[4];
+    window_chain(p, b, k);
+    const double v[4] = {1.0, 0.0, 0.0, 0.0};
+    double y[4];
+    chain_taylor(4, b, k, x, v, y);
+    const double scale = std::exp(-2 * P1 * x);
+    for (int j = 0; j < 4; ++j) w.s[j] = scale * y[j];
+  } else {
+    const double e1 = std::exp(-P1 * x);
+    w.s[0] = e1 * e1;
+    w.s[1] = e1 * psi(P1, x);
+    // V'(x) = (2 D / P1) e^{-P1 x} [psi(P21, x) - e^{-P21 x} psi(D, x)]
+    const double P21 = p.P21(), D = p.D();
+    const double bracket = psi(P21, x) - std::exp(-P21 * x) * psi(D, x);
+    w.s[2] = 2 * D / P1 * e1 * std::max(bracket, 0.0);
+    w.s[3] = variance_dform(p, x);
+  }
+  return w;
+}
+
+// g(w) = 1 - (1 - e^{-w}) / w = sum_{k>=1} (-1)^{k+1} w^k / (k+1)!.
+double one_minus_psi_ratio(double w) {
+  if (w >= 1.0) return 1.0 + std::expm1(-w) / w;
+  double term = w / 2, sum = term;
+  for (int k = 2; k < 40 && std::fabs(term) > 1e-18 * sum; ++k) {
+    term *= -w / (k + 1);
+    sum += term;
+  }
+  return sum;
+}
+
+// Phi(i) - Phi(j) = kappa lambda log1p((i - j) / (lambda + j)), i >= j, in long double.
+long double rate_difference(const NoiseParameters& p, int i, int j) {
+  if (p.deterministic()) return static_cast<long double>(p.kappa()) * (i - j);
+  const long double l = p.lambda();
+  return static_cast<long double>(p.kappa()) * l * std::log1p(static_cast<long double>(i - j) / (l + j));
+}
+
+// E S(inf)^j = j! / prod_{i=1..j} Phi(i), j = 0..n, in long double.
+void asymptotic_moments(const NoiseParameters& p, int n, long double* m) {
+  m[0] = 1;
+  for (int j = 1; j <= n; ++j) m[j] = m[j - 1] * j / rate_difference(p, j, 0);
+}
+
+double raw_moment_unchecked(const NoiseParameters& p, double x, int n) {
+  if (p.deterministic()) return std::pow(psi(p.P1(), x), n);
+  const long double xl = x;
+  const long double phi1 = rate_difference(p, 1, 0);
+  if (phi1 * xl < kMomentForwardBelow) {
+    // Forward chain on (M_0..M_n): M_j' = j M_{j-1} - Phi(j) M_j, M(0) = e0; shifted by Phi(n).
+    long double b[kMaxStates], k[kMaxStates], v[kMaxStates] = {1}, y[kMaxStates];
+    for (int j = 0; j <= n; ++j) {
+      b[j] = rate_difference(p, n, j);
+      k[j] = j;
+    }
+    chain_taylor(n + 1, b, k, xl, v, y);
+    return static_cast<double>(std::exp(-rate_difference(p, n, 0) * xl) * y[n]);
+  }
+  long double minf[kMaxStates];
+  asymptotic_moments(p, n, minf);
+  if (phi1 * xl > 1000) return static_cast<double>(minf[n]);  // R_n < e^{-1000} E S(inf)^n
+  // R_j = E S(inf)^j - E S(x)^j, j = 1..n: R_j' = j R_{j-1} - Phi(j) R_j, R(0) = E S(inf)^j.
+  // exp(x A) by scaling and squaring; each factor is a nonnegative Taylor sum.
+  const long double phin = rate_difference(p, n, 0);
+  int s = 0;
+  long double hstep = xl;
+  while (phin * hstep > 1) {
+    hstep /= 2;
+    ++s;
+  }
+  long double b[kMaxStates], k[kMaxStates];
+  for (int j = 1; j <= n; ++j) {
+    b[j - 1] = rate_difference(p, n, j);
+    k[j - 1] = j;
+  }
+  long double F[kMaxOrder][kMaxOrder] = {};
+  const long double scale = std::exp(-phin * hstep);
+  for (int c = 0; c < n; ++c) {
+    long double e[kMaxStates] = {}, col[kMaxStates];
+    e[c] = 1;
+    chain_taylor(n, b, k, hstep, e, col);
+    for (int r = c; r < n; ++r) F[r][c] = scale * col[r];
+  }
+  for (int it = 0; it < s; ++it) {
+    long double G[kMaxOrder][kMaxOrder] = {};
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c <= r; ++c) {
+        long double acc = 0;
+        for (int q = c; q <= r; ++q) acc += F[r][q] * F[q][c];
+        G[r][c] = acc;
+      }
+    std::copy(&G[0][0], &G[0][0] + kMaxOrder * kMaxOrder, &F[0][0]);
+  }
+  long double rn = 0;
+  for (int c = 0; c < n; ++c) rn += F[n - 1][c] * minf[c + 1];
+  return static_cast<double>(minf[n] - rn);
+}
+
+}  // namespace
+
+double mean(const NoiseParameters& p, double x) {
+  check_x("janssen::mean", "x", x);
+  return psi(p.P1(), x);
+}
+
+double variance(const NoiseParameters& p, double x) {
+  check_x("janssen::variance", "x", x);
+  return variance_unchecked(p, x);
+}
+
+double covariance(const NoiseParameters& p, double x, double y) {
+  check_x("janssen::covariance", "x", x);
+  check_x("janssen::covariance", "y", y);
+  if (p.deterministic()) return 0.0;
+  const double lo = std::min(x, y), lag = std::fabs(y - x);
+  return exp_neg(p.P1(), p.P1_lo(), lag) * variance_unchecked(p, lo);
+}
+
+double covariance_lag(const NoiseParameters& p, double x, double dx) {
+  check_x("janssen::covariance_lag", "x", x);
+  check::finite("janssen::covariance_lag", "dx", dx);
+  if (!(x + dx > 0))
+    check::fail("janssen::covariance_lag", "dx", dx, "a finite value with x + dx > 0 (x = " + check::format_value(x) + ")");
+  if (p.deterministic()) return 0.0;
+  // Cov[S(x), S(x + dx)] = e^{-P1 |dx|} V(min(x, x + dx)).
+  const double lo = dx >= 0 ? x : x + dx;
+  return exp_neg(p.P1(), p.P1_lo(), std::fabs(dx)) * variance_unchecked(p, lo);
+}
+
+double correlation(const NoiseParameters& p, double x, double y) {
+  check_x("janssen::correlation", "x", x);
+  check_x("janssen::correlation", "y", y);
+  if (p.deterministic()) return 0.0;
+  if (x == y) return 1.0;
+  const double lo = std::min(x, y), hi = std::max(x, y);
+  return exp_neg(p.P1(), p.P1_lo(), hi - lo) * std::sqrt(variance_unchecked(p, lo) / variance_unchecked(p, hi));
+}
+
+double window_mean(const NoiseParameters& p, double x, double h) {
+  check_x("janssen::window_mean", "x", x);
+  check::positive("janssen::window_mean", "h", h);
+  // 1 - e^{-P1 x} psi(P1, h) / h = (1 - e^{-P1 x}) + e^{-P1 x} g(P1 h).
+  const double P1 = p.P1();
+  return -std::expm1(-P1 * x) + std::exp(-P1 * x) * one_minus_psi_ratio(P1 * h);
+}
+
+double window_variance(const NoiseParameters& p, double x, double h) {
+  check_x("janssen::window_variance", "x", x);
+  check::positive("janssen::window_variance", "h", h);
+  if (p.deterministic()) return 0.0;
+  const double P1 = p.P1();
+  const double one_minus_e = -std::expm1(-P1 * h);
+  if (P1 * h >= kChainBelow) {
+    // [V(x + h) + (1 - 2 e^{-P1 h}) V(x)] / h^2, both terms >= 0 here.
+    const double vx = variance_unchecked(p, x);
+    const double vxh = variance_unchecked(p, x + h);
+    return (vxh + (1 - 2 * std::exp(-P1 * h)) * vx) / (h * h);
+  }
+  // [V(x + h) - V(x) + 2 (1 - e^{-P1 h}) V(x)] / h^2 with the increment from the window chain:
+  // V(x + h) - V(x) = [exp(h A) (s0, s1, s2, 0)]_3, a sum of nonnegative terms.
+  const WindowState w = window_state(p, x);
+  double b[4], k[4];
+  window_chain(p, b, k);
+  const double v[4] = {w.s[0], w.s[1], w.s[2], 0.0};
+  double y[4];
+  chain_taylor(4, b, k, h, v, y);
+  const double dv = std::exp(-2 * P1 * h) * y[3];
+  return (dv + 2 * one_minus_e * w.s[3]) / (h * h);
+}
+
+double mean_gs(const NoiseParameters& p, double x) {
+  check_x("janssen::mean_gs", "x", x);
+  return -std::expm1(-p.P1() * x);
+}
+
+double raw_moment(const NoiseParameters& p, double x, int n) {
+  check_x("janssen::raw_moment", "x", x);
+  check::in_range("janssen::raw_moment", "n", n, 1, kMaxOrder);
+  return raw_moment_unchecked(p, x, n);
+}
+
+double mean_inf(const NoiseParameters& p) { return 1 / p.P1(); }
+
+double variance_inf(const NoiseParameters& p) {
+  if (p.deterministic()) return 0.0;
+  return p.D() / (p.P1() * p.P1() * p.P2());
+}
+
+double cv2_inf(const NoiseParameters& p) {
+  if (p.deterministic()) return 0.0;
+  return p.D() / p.P2();
+}
+
+double window_variance_inf(const NoiseParameters& p, double h) {
+  check::positive("janssen::window_variance_inf", "h", h);
+  if (p.deterministic()) return 0.0;
+  return 2 / (h * h) * -std::expm1(-p.P1() * h) * variance_inf(p);
+}
+
+double raw_moment_inf(const NoiseParameters& p, int n) {
+  check::in_range("janssen::raw_moment_inf", "n", n, 1, kMaxOrder);
+  long double m[kMaxStates];
+  asymptotic_moments(p, n, m);
+  return static_cast<double>(m[n]);
+}
+
+double janssen_classical(double kappa, double x) {
+  check::positive("janssen::janssen_classical", "kappa", kappa);
+  check::nonnegative("janssen::janssen_classical", "x", x);
+  return psi(kappa, x);
+}
+
+}  // namespace janssen
