@@ -107,3 +107,12 @@ TEST_CASE("moments: the x -> infinity values match the 40-digit asymptotic table
 TEST_CASE("moments: raw moments E S(x)^n, n <= 6, match the 40-digit moment table", "[janssen]") {
   check_raw_moments("ref_moments.csv");
 }
+
+TEST_CASE("moments: 2400 log-uniform random points over the whole domain, lambda = inf included, meet the bounds",
+          "[janssen]") {
+  check_points("ref_random.csv");
+}
+
+TEST_CASE("moments: raw moments at 600 log-uniform random points meet the bound for n <= 6", "[janssen]") {
+  check_raw_moments("ref_random_moments.csv");
+}
