@@ -10,7 +10,9 @@ target_sources(janssen_cli PRIVATE
 )
 # `janssen simulate`
 target_sources(janssen_cli PRIVATE
+  src/cmd_simulate.cpp
 )
+target_link_libraries(janssen_cli PRIVATE janssen_hdf5)
 # `janssen estimate`
 target_sources(janssen_cli PRIVATE
 )

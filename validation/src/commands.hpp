@@ -6,5 +6,6 @@
 
 namespace janssen::cli {
 
+void register_simulate(CLI::App& app);  // cmd_simulate.cpp
 
 }  // namespace janssen::cli
