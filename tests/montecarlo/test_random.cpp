@@ -47,7 +47,7 @@ bool identical(const MonteCarloResult& a, const MonteCarloResult& b) {
     return true;
   };
   return a.paths == b.paths && same(a.mean, b.mean) && same(a.variance, b.variance) &&
-         same(a.window_mean, b.window_mean) && same(a.window_variance, b.window_variance);
+         same(a.window_mean[0], b.window_mean[0]) && same(a.window_variance[0], b.window_variance[0]);
 }
 }  // namespace
 
@@ -56,7 +56,7 @@ TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for 
   const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
   MomentRequest req;
   req.depths = {1, 5};
-  req.window = 0.5;
+  req.windows = {0.5};
   RunOptions one;
   one.max_paths = 20000;
   one.chunk_paths = 256;

@@ -37,7 +37,7 @@ const Row kRows[] = {
 MomentRequest request_for(const Row& r) {
   MomentRequest q;
   q.depths = {r.x, r.x + r.dx};
-  q.window = r.h;
+  q.windows = {r.h};
   q.covariance = true;
   return q;
 }
@@ -51,10 +51,12 @@ void check_against_row(const MonteCarloResult& m, const Row& r, double k = kK) {
   CHECK(std::abs(z(m.variance[0], r.var)) < k);
   INFO("cov " << m.covariance[0][1].value << " +- " << m.covariance[0][1].se << " exact " << r.cov);
   CHECK(std::abs(z(m.covariance[0][1], r.cov)) < k);
-  INFO("ma_mean " << m.window_mean[0].value << " +- " << m.window_mean[0].se << " exact " << r.ma_mean);
-  CHECK(std::abs(z(m.window_mean[0], r.ma_mean)) < k);
-  INFO("ma_var " << m.window_variance[0].value << " +- " << m.window_variance[0].se << " exact " << r.ma_var);
-  CHECK(std::abs(z(m.window_variance[0], r.ma_var)) < k);
+  const Estimate& wm = m.window_mean[0][0];
+  const Estimate& wv = m.window_variance[0][0];
+  INFO("ma_mean " << wm.value << " +- " << wm.se << " exact " << r.ma_mean);
+  CHECK(std::abs(z(wm, r.ma_mean)) < k);
+  INFO("ma_var " << wv.value << " +- " << wv.se << " exact " << r.ma_var);
+  CHECK(std::abs(z(wv, r.ma_var)) < k);
 }
 }  // namespace
 

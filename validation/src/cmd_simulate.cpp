@@ -56,8 +56,8 @@ std::vector<Column> columns(const mc::MonteCarloResult& r, const NoiseParameters
     };
     add(c[0], r.mean[j], mean(p, x));
     add(c[1], r.variance[j], variance(p, x));
-    add(c[2], r.window_mean[j], window_mean(p, x, h));
-    add(c[3], r.window_variance[j], window_variance(p, x, h));
+    add(c[2], r.window_mean[0][j], window_mean(p, x, h));
+    add(c[3], r.window_variance[0][j], window_variance(p, x, h));
   }
   return c;
 }
@@ -169,7 +169,7 @@ void run_simulate(const SimulateArgs& a) {
 
   mc::MomentRequest req;
   req.depths = a.depths;
-  req.window = a.h;
+  req.windows = {a.h};
   mc::RunOptions ro;
   ro.seed = a.seed;
   ro.threads = a.threads;

@@ -24,14 +24,23 @@ void MomentRequest::validate() const {
   constexpr const char* fn = "janssen::mc::MomentRequest::validate";
   if (depths.empty()) throw std::invalid_argument(std::string(fn) + ": field depths is empty: expected at least one depth");
   for (double x : depths) check::positive(fn, "depths[i]", x);
-  check::nonnegative(fn, "window", window);
+  for (double h : windows) check::positive(fn, "windows[i]", h);
   if (max_raw_moment < 0 || max_raw_moment > 8) check::fail(fn, "max_raw_moment", max_raw_moment, "an integer in 0..8");
   for (double p : quantile_levels)
     if (!(p > 0 && p < 1)) check::fail(fn, "quantile_levels[i]", p, "a level in (0, 1)");
   if (!(confidence > 0 && confidence < 1)) check::fail(fn, "confidence", confidence, "a value in (0, 1)");
 }
 
-std::vector<double> MomentRequest::observation_depths() const { return mc::observation_depths(depths, window); }
+std::vector<double> MomentRequest::observation_depths() const {
+  std::vector<double> out = depths;
+  for (double h : windows) {
+    const std::vector<double> w = mc::observation_depths(depths, h);
+    out.insert(out.end(), w.begin(), w.end());
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 void RunOptions::validate() const {
   constexpr const char* fn = "janssen::mc::RunOptions::validate";
@@ -145,7 +154,8 @@ struct Samples {
 };
 
 struct Index {
-  std::vector<std::size_t> at, at_h;  // column of x_j and of x_j + h
+  std::vector<std::size_t> at;                 // column of x_j
+  std::vector<std::vector<std::size_t>> at_h;  // [window][j]: column of x_j + h
 };
 
 Index map_depths(const PathSolver& solver, const MomentRequest& req, const char* fn) {
@@ -157,9 +167,10 @@ Index map_depths(const PathSolver& solver, const MomentRequest& req, const char*
     return static_cast<std::size_t>(it - obs.begin());
   };
   Index ix;
-  for (double x : req.depths) {
-    ix.at.push_back(find(x));
-    if (req.window > 0) ix.at_h.push_back(find(x + req.window));
+  for (double x : req.depths) ix.at.push_back(find(x));
+  for (double h : req.windows) {
+    ix.at_h.emplace_back();
+    for (double x : req.depths) ix.at_h.back().push_back(find(x + h));
   }
   return ix;
 }
@@ -196,7 +207,9 @@ double target_se(const Samples& s, const Index& ix, const RunOptions& opt, bool 
 MonteCarloResult summarize(const Samples& s, const Index& ix, const MomentRequest& req, bool richardson) {
   MonteCarloResult r;
   r.depths = req.depths;
-  r.window = req.window;
+  r.windows = req.windows;
+  r.window_mean.resize(req.windows.size());
+  r.window_variance.resize(req.windows.size());
   r.paths = s.paths();
   const std::size_t nd = req.depths.size();
   const Samples* ps = &s;
@@ -212,12 +225,14 @@ MonteCarloResult summarize(const Samples& s, const Index& ix, const MomentReques
       const auto x = s.column(d, ix.at[j]);
       return stat_cov(x, x);
     }));
-    if (req.window > 0) {
-      r.window_mean.push_back(
-          est([&](const std::vector<double>& d) { return stat_mean(window_values(s, d, ix.at[j], ix.at_h[j], req.window)); }));
-      r.window_variance.push_back(est([&](const std::vector<double>& d) {
-        const auto w = window_values(s, d, ix.at[j], ix.at_h[j], req.window);
-        return stat_cov(w, w);
+    for (std::size_t w = 0; w < req.windows.size(); ++w) {
+      const double h = req.windows[w];
+      const std::size_t a = ix.at[j], b = ix.at_h[w][j];
+      r.window_mean[w].push_back(
+          est([&](const std::vector<double>& d) { return stat_mean(window_values(s, d, a, b, h)); }));
+      r.window_variance[w].push_back(est([&](const std::vector<double>& d) {
+        const auto v = window_values(s, d, a, b, h);
+        return stat_cov(v, v);
       }));
     }
   }
@@ -428,16 +443,18 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
 
   // Centring constants from the level-0 pilot: c_j for S(x_j), w_j for M_h(x_j).
   const std::size_t nd = req.depths.size();
-  std::vector<double> cS(nd), cW(nd);
-  const double h = req.window;
+  const std::size_t nw = req.windows.size();
+  std::vector<double> cS(nd);
+  std::vector<std::vector<double>> cW(nw, std::vector<double>(nd));
   for (std::size_t j = 0; j < nd; ++j) {
     cS[j] = average(levels[0].s.column(levels[0].s.fine, ix.at[j]));
-    if (h > 0) cW[j] = average(window_values(levels[0].s, levels[0].s.fine, ix.at[j], ix.at_h[j], h));
+    for (std::size_t w = 0; w < nw; ++w)
+      cW[w][j] = average(window_values(levels[0].s, levels[0].s.fine, ix.at[j], ix.at_h[w][j], req.windows[w]));
   }
   auto fS = [&](std::size_t j) -> Functional { const std::size_t c = ix.at[j]; const double s0 = cS[j]; return [c, s0](const double* r) { return r[c] - s0; }; };
-  auto fW = [&](std::size_t j) -> Functional {
-    const std::size_t a = ix.at[j], b = ix.at_h[j];
-    const double w0 = cW[j];
+  auto fW = [&](std::size_t w, std::size_t j) -> Functional {
+    const std::size_t a = ix.at[j], b = ix.at_h[w][j];
+    const double w0 = cW[w][j], h = req.windows[w];
     return [a, b, h, w0](const double* r) { return 1 - (r[b] - r[a]) / h - w0; };
   };
   auto prod = [](Functional f, Functional g) -> Functional { return [f, g](const double* r) { return f(r) * g(r); }; };
@@ -551,7 +568,9 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
   MonteCarloResult r;
   r.solver = "mlmc";
   r.depths = req.depths;
-  r.window = h;
+  r.windows = req.windows;
+  r.window_mean.resize(nw);
+  r.window_variance.resize(nw);
   r.paths = total_paths();
   for (const Level& lv : levels) r.level_paths.push_back(lv.s.paths());
   r.bias_estimate = bias;
@@ -560,9 +579,9 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
   for (std::size_t j = 0; j < nd; ++j) {
     r.mean.push_back(estimate(mean_of(fS(j), cS[j])));
     r.variance.push_back(estimate(cov_of(fS(j), fS(j))));
-    if (h > 0) {
-      r.window_mean.push_back(estimate(mean_of(fW(j), cW[j])));
-      r.window_variance.push_back(estimate(cov_of(fW(j), fW(j))));
+    for (std::size_t w = 0; w < nw; ++w) {
+      r.window_mean[w].push_back(estimate(mean_of(fW(w, j), cW[w][j])));
+      r.window_variance[w].push_back(estimate(cov_of(fW(w, j), fW(w, j))));
     }
   }
   if (req.covariance) {

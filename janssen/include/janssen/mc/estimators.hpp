@@ -41,13 +41,13 @@ enum class TargetQuantity { mean, variance };  // SE checked by the stopping rul
 
 struct MomentRequest {
   std::vector<double> depths;           // finite > 0
-  double window = 0;                    // h of M_h(x) at each depth; 0 = no window estimates
+  std::vector<double> windows;          // h > 0 of M_h(x) at each depth; empty = no window estimates
   int max_raw_moment = 0;               // E S^n, n = 1..max_raw_moment (0..8)
   bool covariance = false;              // Cov[S(x_i), S(x_j)], i < j
   std::vector<double> quantile_levels;  // in (0, 1); not available from multilevel runs
   double confidence = 0.95;             // of the quantile intervals, in (0, 1)
   void validate() const;                // std::invalid_argument naming the field
-  // Depths the solver must observe: depths and depths + window.
+  // Depths the solver must observe: depths and depths + h for every window h.
   std::vector<double> observation_depths() const;
 };
 
@@ -67,8 +67,9 @@ struct RunOptions {
 struct MonteCarloResult {
   std::string solver;
   std::vector<double> depths;
-  double window = 0;
-  std::vector<Estimate> mean, variance, window_mean, window_variance;  // [depth]
+  std::vector<double> windows;
+  std::vector<Estimate> mean, variance;                                 // [depth]
+  std::vector<std::vector<Estimate>> window_mean, window_variance;      // [window][depth]
   std::vector<std::vector<Estimate>> covariance;                        // [i][j], symmetric
   std::vector<std::vector<Estimate>> raw_moments;                       // [n - 1][depth]
   std::vector<std::vector<QuantileEstimate>> quantiles;                 // [depth][level]
