@@ -365,3 +365,26 @@ TEST_CASE("estimators and solvers: bad options throw invalid_argument or domain_
   ml.min_levels = 1;
   CHECK(message_of([&] { run_mlmc(p, q, ml, RunOptions{}); }).find("min_levels") != std::string::npos);
 }
+
+TEST_CASE("grid: graded surface cells are about g x long, bisections halve every cell and keep the depths",
+          "[janssen][montecarlo]") {
+  const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
+  GridOptions go;
+  go.cell = 0.1;
+  go.surface_grading = 0.05;
+  const GridSolver g(p, {0.1, 0.3, 5}, go);
+  const std::vector<double>& b = g.boundaries();
+  for (std::size_t k = 1; k + 1 < b.size(); ++k) {
+    const double L = b[k + 1] - b[k];
+    REQUIRE(L > 0);
+    REQUIRE(L <= std::max(0.05 * b[k + 1], 1e-5) * (1 + 1e-12) + 1e-15);
+    REQUIRE(L <= 0.1 * (1 + 1e-12));
+  }
+  go.bisections = 2;
+  const GridSolver g4(p, {0.1, 0.3, 5}, go);
+  CHECK(g4.boundaries().size() - 1 == 4 * (b.size() - 1));
+  for (std::size_t j = 0; j < 3; ++j) {
+    const int c = g.depth_cells()[j], c4 = g4.depth_cells()[j];
+    CHECK(g4.boundaries()[static_cast<std::size_t>(c4) + 1] == b[static_cast<std::size_t>(c) + 1]);
+  }
+}

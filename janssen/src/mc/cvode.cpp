@@ -148,6 +148,7 @@ GridOptions grid_options(const CvodeOptions& o) {
   o.validate();
   GridOptions g;
   g.cell = o.cell;
+  g.surface_grading = o.surface_grading;
   g.stream_id = o.stream_id;
   return g;
 }

@@ -53,6 +53,7 @@ void RunOptions::validate() const {
 void MlmcOptions::validate() const {
   constexpr const char* fn = "janssen::mc::MlmcOptions::validate";
   check::positive(fn, "coarse_cell", coarse_cell);
+  check::in_range(fn, "surface_grading", surface_grading, 0, 1);
   check::nonnegative(fn, "target_rmse", target_rmse);
   if (min_levels < 2) check::fail(fn, "min_levels", min_levels, "an integer >= 2");
   if (max_levels < min_levels || max_levels > 30)
@@ -128,9 +129,14 @@ Estimate finish(const Stat& st) {
   double s = 0;
   for (double v : st.influence) s += v;
   const double m = s / n;
-  double ss = 0;
-  for (double v : st.influence) ss += (v - m) * (v - m);
-  return {st.theta, std::sqrt(ss / (n - 1) / n)};
+  double ss = 0, s3 = 0;
+  for (double v : st.influence) {
+    const double e = v - m;
+    ss += e * e;
+    s3 += e * e * e;
+  }
+  const double m2 = ss / n, m3 = s3 / n;
+  return {st.theta, std::sqrt(ss / (n - 1) / n), m2 > 0 ? m3 / (m2 * std::sqrt(m2 * n)) : 0.0};
 }
 
 // theta = 2 theta_f - theta_c with influence 2 psi_f - psi_c (Richardson).
@@ -405,7 +411,9 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
     const int l = static_cast<int>(levels.size());
     Level lv;
     GridOptions go;
-    go.cell = mo.coarse_cell * std::ldexp(1.0, -std::max(0, l - 1));
+    go.cell = mo.coarse_cell;
+    go.surface_grading = mo.surface_grading;
+    go.bisections = std::max(0, l - 1);
     go.stream_id = streams::kMultilevel;
     lv.grid = std::make_unique<GridSolver>(params, obs, go);
     lv.s.n_obs = obs.size();
@@ -477,10 +485,16 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
     return inf;
   };
   auto estimate = [&](const Linearized& q) {
-    double v = 0;
-    for (std::size_t l = 0; l < levels.size(); ++l)
-      v += sample_variance(influence(q, l)) / static_cast<double>(levels[l].s.paths());
-    return Estimate{q.value, std::sqrt(v)};
+    double v = 0, k3 = 0;  // variance and third cumulant of the estimator
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      const std::vector<double> inf = influence(q, l);
+      const double n = static_cast<double>(inf.size()), m = average(inf);
+      double m3 = 0;
+      for (double x : inf) m3 += (x - m) * (x - m) * (x - m);
+      v += sample_variance(inf) / n;
+      k3 += m3 / n / (n * n);
+    }
+    return Estimate{q.value, std::sqrt(v), v > 0 ? k3 / (v * std::sqrt(v)) : 0.0};
   };
   std::size_t jt = 0;  // the deepest requested depth drives the run
   for (std::size_t j = 0; j < nd; ++j)

@@ -1,6 +1,8 @@
 #include "janssen/mc/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "janssen/check.hpp"
 
@@ -10,7 +12,12 @@ namespace {
 constexpr const char* kFn = "janssen::mc::GridSolver";
 }
 
-void GridOptions::validate() const { check::positive("janssen::mc::GridOptions::validate", "cell", cell); }
+void GridOptions::validate() const {
+  check::positive("janssen::mc::GridOptions::validate", "cell", cell);
+  check::in_range("janssen::mc::GridOptions::validate", "surface_grading", surface_grading, 0, 1);
+  if (bisections < 0 || bisections > 20)
+    check::fail("janssen::mc::GridOptions::validate", "bisections", bisections, "an integer in 0..20");
+}
 
 GridSolver::GridSolver(const NoiseParameters& params, std::vector<double> depths, const GridOptions& options)
     : PathSolver(kFn, std::move(depths)), params_(params), options_(options) {
@@ -19,10 +26,19 @@ GridSolver::GridSolver(const NoiseParameters& params, std::vector<double> depths
   const double d = options_.cell, tiny = 1e-9 * d;
   if (z.back() / d > 1e8)
     check::fail(kFn, "options.cell", d, "a cell giving at most 1e8 cells up to the deepest depth");
+  // Graded surface layer: points X (1 + g)^-k below X = d ceil(1/g), down to 1e-4 d.
+  std::vector<double> graded;
+  double X = 0;
+  if (options_.surface_grading > 0) {
+    X = d * std::ceil(1 / options_.surface_grading);
+    for (double b = X; b > 1e-4 * d; b /= 1 + options_.surface_grading) graded.push_back(b);
+    std::reverse(graded.begin(), graded.end());
+  }
   bounds_.push_back(0);
   std::size_t j = 0;
   for (long k = 1;; ++k) {
-    const double g = static_cast<double>(k) * d;
+    const std::size_t kk = static_cast<std::size_t>(k);
+    const double g = kk <= graded.size() ? graded[kk - 1] : X + static_cast<double>(kk - graded.size()) * d;
     while (j < z.size() && z[j] <= g + tiny) {  // observation depth at or just past this grid point
       if (z[j] > bounds_.back() + tiny || bounds_.size() == 1) bounds_.push_back(z[j]);
       // else: within rounding of the previous boundary, recorded there
@@ -31,6 +47,15 @@ GridSolver::GridSolver(const NoiseParameters& params, std::vector<double> depths
     }
     if (j == z.size()) break;
     if (g > bounds_.back() + tiny) bounds_.push_back(g);
+  }
+  for (int l = 0; l < options_.bisections; ++l) {  // halve every cell
+    std::vector<double> b{0.0};
+    for (std::size_t k = 1; k < bounds_.size(); ++k) {
+      b.push_back(0.5 * (bounds_[k - 1] + bounds_[k]));
+      b.push_back(bounds_[k]);
+    }
+    bounds_.swap(b);
+    for (int& c : observed_) c = 2 * c + 1;
   }
   const bool det = params_.deterministic();
   for (std::size_t k = 0; k + 1 < bounds_.size(); ++k) {

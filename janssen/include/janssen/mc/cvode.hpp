@@ -21,6 +21,7 @@ namespace janssen::mc {
 
 struct CvodeOptions {
   double cell = 0.05;                 // noise cell size d, finite > 0
+  double surface_grading = 0;         // GridOptions::surface_grading
   double rtol = 1e-8;                 // CVODE relative tolerance, in [1e-14, 1e-2]
   double atol = 1e-12;                // CVODE absolute tolerance on S, finite > 0
   long max_steps = 50000;             // CVodeSetMaxNumSteps per cell, >= 1

@@ -10,7 +10,8 @@
 //   window mean/variance: mean/var of w_i.
 // Standard errors by the influence function psi_i of each estimator (x_i - m for the mean,
 // (x_i - m)^2 - s2 for the variance, (x_i - m_x)(y_i - m_y) - c for the covariance):
-//   SE = sd(psi) / sqrt(N)  (for the variance this is sqrt((m4 - m2^2) / N)).
+//   SE = sd(psi) / sqrt(N)  (for the variance this is sqrt((m4 - m2^2) / N)),
+//   skewness of the estimator = E[(psi - mean)^3] / (sd(psi)^3 sqrt(N)).
 // Quantiles: order statistic x_(ceil(N p)); distribution-free interval from the ranks
 // N p -+ z sqrt(N p (1 - p)), z the normal quantile of (1 + confidence)/2.
 #include <cstdint>
@@ -25,7 +26,11 @@ namespace janssen::mc {
 
 struct Estimate {
   double value = 0;
-  double se = 0;  // standard error
+  double se = 0;        // standard error
+  // Skewness of the estimator's sampling distribution, skew(psi) / sqrt(N) (multilevel: third
+  // cumulant sum_l mu3_l / N_l^2 over SE^3). Large values (rare events dominate, e.g. a few
+  // jumps at shallow depth for small lambda) mean the normal approximation of z is poor.
+  double skewness = 0;
 };
 
 struct QuantileEstimate {
@@ -90,7 +95,8 @@ MonteCarloResult run_richardson(const GridSolver& grid, const MomentRequest& req
                                 const RunOptions& options);
 
 struct MlmcOptions {
-  double coarse_cell = 0.5;            // level-0 cell size d_0; level l uses d_0 / 2^l
+  double coarse_cell = 0.5;            // level-0 cell size d_0; level l bisects level l-1's cells
+  double surface_grading = 0;          // GridOptions::surface_grading of the level-0 grid
   double target_rmse = 0;              // > 0: adaptive levels and samples (Giles); 0: fixed
                                        //   min_levels levels sharing options.max_paths
   TargetQuantity target = TargetQuantity::variance;  // quantity whose RMSE drives the run, at

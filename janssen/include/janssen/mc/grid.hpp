@@ -4,7 +4,8 @@
 // the cell size d: at every point of a uniform grid E S_N = beta(d) E S(x) with
 //   beta(d) = P1 d B(d) / (1 - exp(-P1 d)),  B(d) = int_0^1 (1 + s / lambda)^{-a d} ds,
 //   beta - 1 = -a [(lambda + 1/2) log1p(1/lambda) - 1] d + O(d^2).
-// Cells: multiples of `cell` merged with the observation depths (so each is a grid point).
+// Cells: multiples of `cell` (optionally graded near the surface) merged with the observation
+// depths (so each is a grid point). beta(d) holds for uniform cells.
 #include <cstdint>
 
 #include "janssen/mc/random.hpp"
@@ -16,6 +17,11 @@ namespace janssen::mc {
 
 struct GridOptions {
   double cell = 0.05;                          // cell size d, finite > 0. Default 0.05.
+  // g in [0, 1]: 0 = uniform cells. g > 0: below X = d ceil(1/g) the cells are graded, cell
+  // [b / (1 + g), b] for b = X (1 + g)^-k down to 1e-4 d, so a cell near depth x is about g x
+  // long (the scheme's relative bias at small x and h is then O(g) instead of O(d / x)).
+  double surface_grading = 0;
+  int bisections = 0;                          // halve every cell this many times (0..20)
   std::uint64_t stream_id = streams::kGrid;    // Philox stream of the increments
   void validate() const;
 };
