@@ -1,2 +1,8 @@
 # Benchmark programs: each prints its figures; none is a test. Results go to docs/benchmarks.md.
 set(JANSSEN_BENCH_DIR ${CMAKE_BINARY_DIR}/bench)
+
+# Monte Carlo: run time against error (writes CSV; plot with validation/plot_mc_runtime_error.py)
+add_executable(mc_runtime_error_benchmark mc_runtime_error_benchmark.cpp)
+set_target_properties(mc_runtime_error_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${JANSSEN_BENCH_DIR})
+target_link_libraries(mc_runtime_error_benchmark PRIVATE janssen::core)
+janssen_warnings(mc_runtime_error_benchmark)

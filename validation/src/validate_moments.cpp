@@ -18,6 +18,7 @@
 
 #include <CLI/CLI.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/special_functions/expint.hpp>
 #include <fmt/format.h>
 
 #include "janssen/mc/cvode.hpp"
@@ -39,15 +40,26 @@ struct Point {
 struct Check {
   std::string point, solver, quantity;
   double closed, mc, se, z, skew;
+  double events;  // expected number of paths with a jump > eps in the interval the quantity hinges on
+  bool tested() const { return std::abs(skew) <= 0.2 && events >= 100; }
 };
 
 // z is compared with the normal threshold only where the estimator is close to normal: the
-// skewness of its sampling distribution at most this (rare-event estimates, e.g. shallow
-// depths at lambda = 0.01 where a few paths carry a jump, are listed but not tested).
-constexpr double kMaxSkewness = 0.2;
+// skewness of its sampling distribution at most 0.2, and at least 100 paths expected to carry a
+// jump larger than eps = min(0.01, 0.1 / lambda) in the interval the quantity hinges on (x for
+// moments of S(x), min(x_i) for a covariance, h for a window). Jumps > eps arrive at rate
+// nu = a E1(lambda eps) per unit depth. Rare-event estimates (shallow depths at lambda = 0.01,
+// where a handful of paths carry a jump, and whose sample skewness misses unseen events) are
+// listed but not tested.
+double jump_events(const NoiseParameters& p, std::uint64_t paths, double length) {
+  if (p.deterministic()) return INFINITY;
+  const double eps = std::min(0.01, 0.1 / p.lambda());
+  const double nu = p.shape_rate() * boost::math::expint(1, p.lambda() * eps);
+  return static_cast<double>(paths) * -std::expm1(-nu * length);
+}
 
 struct Config {
-  std::uint64_t series_paths, series_paths_dense, grid_paths, mlmc_paths, cvode_paths, bias_paths;
+  std::uint64_t series_paths, series_paths_dense, series_paths_sparse, grid_paths, mlmc_paths, cvode_paths, bias_paths;
   std::vector<double> depths, cvode_depths;
   std::size_t cvode_points;  // CVODE on the first n points of cvode_order
 };
@@ -59,26 +71,29 @@ double z_of(double mc, double closed, double se) {
 
 void add_result(std::vector<Check>& out, const Point& pt, const mc::MonteCarloResult& r) {
   const NoiseParameters& p = pt.p;
-  auto add = [&](const std::string& q, double closed, const mc::Estimate& e) {
-    out.push_back({pt.name, r.solver, q, closed, e.value, e.se, z_of(e.value, closed, e.se), e.skewness});
+  // Multilevel: level 0 carries the estimate.
+  const std::uint64_t n = r.level_paths.empty() ? r.paths : r.level_paths[0];
+  auto add = [&](const std::string& q, double closed, const mc::Estimate& e, double length) {
+    out.push_back({pt.name, r.solver, q, closed, e.value, e.se, z_of(e.value, closed, e.se), e.skewness,
+                   jump_events(p, n, length)});
   };
   const std::size_t nd = r.depths.size();
   for (std::size_t j = 0; j < nd; ++j) {
     const double x = r.depths[j];
-    add(fmt::format("E S({:g})", x), mean(p, x), r.mean[j]);
-    add(fmt::format("Var S({:g})", x), variance(p, x), r.variance[j]);
+    add(fmt::format("E S({:g})", x), mean(p, x), r.mean[j], x);
+    add(fmt::format("Var S({:g})", x), variance(p, x), r.variance[j], x);
     for (std::size_t w = 0; w < r.windows.size(); ++w) {
       const double h = r.windows[w];
-      add(fmt::format("E M_{:g}({:g})", h, x), window_mean(p, x, h), r.window_mean[w][j]);
-      add(fmt::format("Var M_{:g}({:g})", h, x), window_variance(p, x, h), r.window_variance[w][j]);
+      add(fmt::format("E M_{:g}({:g})", h, x), window_mean(p, x, h), r.window_mean[w][j], h);
+      add(fmt::format("Var M_{:g}({:g})", h, x), window_variance(p, x, h), r.window_variance[w][j], h);
     }
-    for (std::size_t n = 0; n < r.raw_moments.size(); ++n)
-      add(fmt::format("E S({:g})^{}", x, n + 1), raw_moment(p, x, static_cast<int>(n + 1)), r.raw_moments[n][j]);
+    for (std::size_t k = 0; k < r.raw_moments.size(); ++k)
+      add(fmt::format("E S({:g})^{}", x, k + 1), raw_moment(p, x, static_cast<int>(k + 1)), r.raw_moments[k][j], x);
   }
   for (std::size_t i = 0; i < r.covariance.size(); ++i)
     for (std::size_t j = i + 1; j < r.covariance.size(); ++j)
       add(fmt::format("Cov(S({:g}), S({:g}))", r.depths[i], r.depths[j]), covariance(p, r.depths[i], r.depths[j]),
-          r.covariance[i][j]);
+          r.covariance[i][j], std::min(r.depths[i], r.depths[j]));
 }
 
 }  // namespace
@@ -112,9 +127,10 @@ int main(int argc, char** argv) {
     const std::vector<std::size_t> cvode_order = {0, 6, 4, 1, 2, 3, 5};
     Config cfg;
     if (quick)
-      cfg = {20000, 1000, 10000, 40000, 400, 20000, {0.1, 0.5, 1, 2, 5, 10, 20}, {0.1, 0.5, 1, 2, 5}, 3};
+      cfg = {20000, 1000, 1000000, 10000, 40000, 400, 20000, {0.1, 0.5, 1, 2, 5, 10, 20}, {0.1, 0.5, 1, 2, 5}, 3};
     else
-      cfg = {400000, 20000, 200000, 2000000, 4000, 400000, {0.1, 0.5, 1, 2, 5, 10, 20}, {0.1, 0.5, 1, 2, 5, 10, 20}, 7};
+      cfg = {400000, 20000, 20000000, 200000, 2000000, 4000, 400000, {0.1, 0.5, 1, 2, 5, 10, 20},
+             {0.1, 0.5, 1, 2, 5, 10, 20}, 7};
     const std::vector<double> windows = {0.2, 0.5, 0.8};
 
     std::vector<Check> checks;
@@ -134,7 +150,10 @@ int main(int argc, char** argv) {
 
       // Jump series: truncation bias <= 0.1 x the relative SE of a variance, sqrt(2 / N).
       mc::JumpSeriesOptions so;
-      ro.max_paths = pt.p.lambda() > 1e3 ? cfg.series_paths_dense : cfg.series_paths;
+      // Dense jumps (lambda > 1e3) are costly; sparse ones (lambda < 0.1) are cheap but rare.
+      ro.max_paths = pt.p.lambda() > 1e3   ? cfg.series_paths_dense
+                     : pt.p.lambda() < 0.1 ? cfg.series_paths_sparse
+                                           : cfg.series_paths;
       so.bias_tolerance = 0.1 * std::sqrt(2.0 / static_cast<double>(ro.max_paths));
       mc::JumpSeriesSolver series(pt.p, obs, so);
       add_result(checks, pt, mc::run_monte_carlo(series, req, ro));
@@ -187,13 +206,14 @@ int main(int argc, char** argv) {
         for (std::size_t j = 0; j < breq.depths.size(); ++j) {
           const double x = breq.depths[j], es = mean(pt.p, x);
           checks.push_back({pt.name, "grid d=1", fmt::format("E S({:g}) = beta(1) E S", x), beta * es, r.mean[j].value,
-                            r.mean[j].se, z_of(r.mean[j].value, beta * es, r.mean[j].se), r.mean[j].skewness});
+                            r.mean[j].se, z_of(r.mean[j].value, beta * es, r.mean[j].se), r.mean[j].skewness,
+                            jump_events(pt.p, r.paths, x)});
         }
         // Coefficient estimate at x = 20 against the exact (beta - 1)/d and the first-order one.
         const double es = mean(pt.p, 20.0), c_hat = (r.mean[4].value / es - 1) / d, c_se = r.mean[4].se / (es * d);
         const double c_exact = (beta - 1) / d, c1 = mc::GridSolver::mean_bias_coefficient(pt.p);
         checks.push_back({pt.name, "grid d=1", "(beta-1)/d from E S(20)", c_exact, c_hat, c_se,
-                          z_of(c_hat, c_exact, c_se), r.mean[4].skewness});
+                          z_of(c_hat, c_exact, c_se), r.mean[4].skewness, jump_events(pt.p, r.paths, 20.0)});
         notes.push_back(fmt::format("{}: grid mean bias coefficient: first order {:.5g}, exact at d = 1 {:.5g}, "
                                     "Monte Carlo {:.5g} +- {:.2g} ({:.1f} SE from 0)",
                                     pt.name, c1, c_exact, c_hat, c_se, c_hat / c_se));
@@ -204,7 +224,7 @@ int main(int argc, char** argv) {
     }
 
     std::size_t tested = 0;
-    for (const Check& c : checks) tested += std::abs(c.skew) <= kMaxSkewness;
+    for (const Check& c : checks) tested += c.tested();
     const double M = static_cast<double>(tested);
     const double k = boost::math::quantile(boost::math::complement(boost::math::normal(), alpha / (2 * M)));
     std::size_t failures = 0;
@@ -216,21 +236,21 @@ int main(int argc, char** argv) {
                    "SE", "z", "skew");
         last = table;
       }
-      const bool test = std::abs(c.skew) <= kMaxSkewness;
+      const bool test = c.tested();
       const bool bad = test && !(std::abs(c.z) <= k);
       failures += bad;
       fmt::print("{:<28} {:>15.8g} {:>15.8g} {:>11.3g} {:>8.2f} {:>7.3f}{}\n", c.quantity, c.closed, c.mc, c.se, c.z,
-                 c.skew, bad ? "  FAIL" : (test ? "" : "  (not tested: skewed)"));
+                 c.skew, bad ? "  FAIL" : (test ? "" : c.events < 100 ? "  (not tested: rare jumps)" : "  (not tested: skewed)"));
     }
     fmt::print("\n");
     for (const std::string& n : notes) fmt::print("{}\n", n);
     double zmax = 0;
     for (const Check& c : checks)
-      if (std::abs(c.skew) <= kMaxSkewness) zmax = std::max(zmax, std::abs(c.z));
-    fmt::print("\n{} checks tested ({} listed, {} not tested: estimator skewness > {:g}); family-wise false-alarm "
+      if (c.tested()) zmax = std::max(zmax, std::abs(c.z));
+    fmt::print("\n{} checks tested ({} listed, {} not tested: estimator skewness > 0.2 or < 100 jump events); family-wise false-alarm "
                "rate alpha = {:g}: threshold |z| <= {:.3f} (Bonferroni); largest tested |z| = {:.3f}; {} failure(s); "
                "mode {}, seed {}, {} thread(s), {:.1f} s\n",
-               tested, checks.size(), checks.size() - tested, kMaxSkewness, alpha, k, zmax, failures,
+               tested, checks.size(), checks.size() - tested, alpha, k, zmax, failures,
                quick ? "quick" : "full", seed, threads,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
     if (!csv.empty()) {
@@ -239,7 +259,7 @@ int main(int argc, char** argv) {
       for (const Check& c : checks)
         f << '"' << c.point << "\",\"" << c.solver << "\",\"" << c.quantity << "\","
           << fmt::format("{:.17g},{:.17g},{:.17g},{:.6g},{:.4g},{}\n", c.closed, c.mc, c.se, c.z, c.skew,
-                         std::abs(c.skew) <= kMaxSkewness ? 1 : 0);
+                         c.tested() ? 1 : 0);
       if (!f) throw std::runtime_error("writing " + csv + " failed");
     }
     fmt::print("{}\n", failures ? "validate_moments: FAILED" : "validate_moments: passed");

@@ -106,8 +106,9 @@ void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint6
   // Drift segment of length dx: S <- S exp(-c dx) + psi(c, dx).
   auto advance = [c](double S, double dx) {
     const double cx = c * dx;
+    // exp(-cx) - 1 by its Taylor series to (cx)^4 below 1e-3 (error < 1e-17), else expm1.
+    const double em1 = cx < 1e-3 ? -cx * (1 - cx * (0.5 - cx * (1.0 / 6 - cx * (1.0 / 24)))) : std::expm1(-cx);
     if (cx < 1e-8) return S * (1 - cx) + dx * (1 - 0.5 * cx);
-    const double em1 = std::expm1(-cx);
     return S * (1 + em1) - em1 / c;
   };
   if (rho_ == 0) {  // deterministic or no jumps kept
