@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     });
   }
   // Multilevel, adaptive for a target RMSE on Var S(10).
-  for (double eps : {0.02, 0.01, 0.005, 0.0025}) {
+  for (double eps : {0.02, 0.01, 0.005, 0.0025, 0.00125}) {
     sweep("mlmc", "eps " + std::to_string(eps).substr(0, 6), 2, 3, [&](std::uint64_t seed) {
       mc::RunOptions o = ro;
       o.seed = seed;
@@ -144,6 +144,7 @@ int main(int argc, char** argv) {
       mo.coarse_cell = 0.5;
       mo.target_rmse = eps;
       mo.target = mc::TargetQuantity::variance;
+      mo.pilot_paths = 500;
       return mc::run_mlmc(p, req, mo, o);
     });
   }
@@ -179,20 +180,24 @@ int main(int argc, char** argv) {
   }
   // Thread speed-up of the jump series at 500000 paths (median of 3).
   {
-    double w[3];
+    double w[3], c[3];
     for (int threads : {1, 2}) {
-      std::vector<double> ws;
+      std::vector<double> ws, cs;
       for (int rep = 0; rep < 3; ++rep) {
         mc::RunOptions o;
         o.threads = threads;
         o.max_paths = 500000;
-        ws.push_back(timed([&] { return mc::run_monte_carlo(series, req, o); }).wall);
+        const Timed t = timed([&] { return mc::run_monte_carlo(series, req, o); });
+        ws.push_back(t.wall);
+        cs.push_back(t.cpu);
       }
       w[threads] = median(ws);
+      c[threads] = median(cs);
     }
-    std::printf("series 500000 paths: 1 thread %.3f s, 2 threads %.3f s, speed-up %.2f\n", w[1], w[2], w[1] / w[2]);
-    csv << "speedup,series,1,500000," << w[1] << ",,,,,,,3\n";
-    csv << "speedup,series,2,500000," << w[2] << ",,,,,,,3\n";
+    std::printf("series 500000 paths: 1 thread %.3f s wall (%.3f s CPU), 2 threads %.3f s wall (%.3f s CPU): "
+                "speed-up %.2f, CPU-time ratio %.2f\n", w[1], c[1], w[2], c[2], w[1] / w[2], c[1] / c[2]);
+    csv << "speedup,series,1,500000," << w[1] << ',' << c[1] << ",,,,,,3\n";
+    csv << "speedup,series,2,500000," << w[2] << ',' << c[2] << ",,,,,,3\n";
   }
   // Jump series to a relative SE of 1e-3 on Var S(10), 2 threads.
   {
