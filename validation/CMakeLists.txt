@@ -7,6 +7,7 @@ add_library(janssen_cli STATIC
 )
 # `janssen moments`
 target_sources(janssen_cli PRIVATE
+  src/cmd_moments.cpp
 )
 # `janssen simulate`
 target_sources(janssen_cli PRIVATE

@@ -6,5 +6,6 @@
 
 namespace janssen::cli {
 
+void add_moments_command(CLI::App& app);
 
 }  // namespace janssen::cli
