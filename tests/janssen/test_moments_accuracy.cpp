@@ -61,21 +61,22 @@ void check_points(const std::string& file) {
 }
 
 void check_raw_moments(const std::string& file) {
-  ErrorStats finite, inf;
+  ErrorStats finite, inf, high;  // n <= 6 at finite x, n <= 6 at x = inf, n = 7, 8 anywhere
   for (const auto& r : read_table(file)) {
     const auto p = params(r);
     const int n = static_cast<int>(r.at("n"));
     const double x = r.at("x");
-    if (n > 6) continue;
-    if (std::isinf(x))
-      inf.add(janssen::raw_moment_inf(p, n), r.at("moment"), describe(r));
-    else
-      finite.add(janssen::raw_moment(p, x, n), r.at("moment"), describe(r));
+    const double got = std::isinf(x) ? janssen::raw_moment_inf(p, n) : janssen::raw_moment(p, x, n);
+    (n > 6 ? high : std::isinf(x) ? inf : finite).add(got, r.at("moment"), describe(r));
   }
-  WARN(finite.summary(file + " E S(x)^n"));
-  WARN(inf.summary(file + " E S(inf)^n"));
+  WARN(finite.summary(file + " E S(x)^n, n <= 6"));
+  WARN(inf.summary(file + " E S(inf)^n, n <= 6"));
   CHECK(finite.peak_relative() <= kBoundRaw);
   CHECK(inf.peak_relative() <= kBoundRaw);
+  if (high.count) {
+    WARN(high.summary(file + " E S^n, n = 7, 8"));
+    CHECK(high.peak_relative() <= kBoundRaw);  // the issue bounds n <= 6; n = 7, 8 meet it as well
+  }
 }
 
 }  // namespace
@@ -113,6 +114,61 @@ TEST_CASE("moments: 2400 log-uniform random points over the whole domain, lambda
   check_points("ref_random.csv");
 }
 
-TEST_CASE("moments: raw moments at 600 log-uniform random points meet the bound for n <= 6", "[janssen]") {
+TEST_CASE("moments: raw moments at 600 log-uniform random points meet the bound for n = 1..8", "[janssen]") {
   check_raw_moments("ref_random_moments.csv");
+}
+
+namespace {
+
+// The closed forms exactly as printed (rates through log of the ratio lambda / (lambda + 1),
+// powers p^{a x}) and the log1p/expm1 D-form used everywhere: the forms docs/theory.md
+// explains are unusable in double precision.
+struct Naive {
+  double P1, P2, P21, D;
+  explicit Naive(const janssen::NoiseParameters& p, bool printed) {
+    const double l = p.lambda(), a = p.kappa() * l;
+    if (printed) {
+      P1 = -a * std::log(l / (l + 1));
+      P2 = -a * std::log(l / (l + 2));
+      P21 = P2 - P1;
+      D = 2 * P1 - P2;
+    } else {
+      P1 = p.P1();
+      P2 = p.P2();
+      P21 = p.P21();
+      D = p.D();
+    }
+  }
+  double psi(double c, double x) const { return -std::expm1(-c * x) / c; }
+  double var(double x) const {
+    return D / (P1 * P1) * (psi(P2, x) - 2 * std::exp(-P1 * x) * psi(P21, x) + std::exp(-P2 * x) * psi(D, x));
+  }
+  double ma_var(double x, double h) const { return (var(x + h) + (1 - 2 * std::exp(-P1 * h)) * var(x)) / (h * h); }
+};
+
+}  // namespace
+
+TEST_CASE("moments: the printed and the plain log1p forms lose many digits where the stable forms lose none",
+          "[janssen]") {
+  ErrorStats printed_var, dform_var, dform_ma_var, stable_var, stable_ma_var;
+  for (const auto& r : read_table("ref_random.csv")) {
+    if (std::isinf(r.at("lambda"))) continue;
+    const auto p = params(r);
+    const double x = r.at("x"), h = r.at("h");
+    const std::string where = describe(r);
+    printed_var.add(Naive(p, true).var(x), r.at("var"), where);
+    dform_var.add(Naive(p, false).var(x), r.at("var"), where);
+    dform_ma_var.add(Naive(p, false).ma_var(x, h), r.at("ma_var"), where);
+    stable_var.add(janssen::variance(p, x), r.at("var"), where);
+    stable_ma_var.add(janssen::window_variance(p, x, h), r.at("ma_var"), where);
+  }
+  WARN(printed_var.summary("var as printed (log of ratios)"));
+  WARN(dform_var.summary("var, log1p D-form at every x"));
+  WARN(dform_ma_var.summary("ma_var, log1p D-form [V(x+h) + (1 - 2e^{-P1 h}) V(x)] / h^2"));
+  // The naive forms are off by more than a million eps somewhere; the stable ones are within 18 eps.
+  CHECK(printed_var.peak > 1e6);
+  CHECK(dform_var.peak > 1e6);
+  CHECK(dform_ma_var.peak > 1e6);
+  CHECK(stable_var.peak_relative() <= kBoundMoments);
+  CHECK(stable_ma_var.peak_relative() <= kBoundMoments);
 }
