@@ -8,7 +8,7 @@
 //   Taylor term is >= 0, so the series has no cancellation;
 // - raw moments use the chain forward from S(0) = 0 while Phi(1) x is small, otherwise
 //   E S^n = E S(inf)^n - R_n(x) with R >= 0 the solution of the same chain started from the
-//   asymptotic moments (a sum of nonnegative terms no larger than half of E S(inf)^n).
+//   asymptotic moments (a sum of nonnegative terms; used only where R_n <= E S(inf)^n / 2).
 #include "janssen/moments.hpp"
 
 #include <algorithm>
@@ -24,8 +24,8 @@ namespace {
 // P1 x (variance) or P1 h (window) below which the chain series is used; above it the D-form
 // has at most a 2.5-fold cancellation (docs/theory.md).
 constexpr double kChainBelow = 2.0;
-// Phi(1) x below which raw moments use the forward chain; above it E S(inf)^n - R_n(x) with
-// R_n <= E S(inf)^n / 2.
+// Phi(1) x below which raw moments use the forward chain; above it E S(inf)^n - R_n(x) unless
+// R_n > E S(inf)^n / 2.
 constexpr double kMomentForwardBelow = 3.0;
 constexpr int kMaxOrder = 8;
 constexpr int kMaxStates = kMaxOrder + 1;
@@ -160,33 +160,28 @@ void asymptotic_moments(const NoiseParameters& p, int n, long double* m) {
   for (int j = 1; j <= n; ++j) m[j] = m[j - 1] * j / rate_difference(p, j, 0);
 }
 
-double raw_moment_unchecked(const NoiseParameters& p, double x, int n) {
-  if (p.deterministic()) return std::pow(psi(p.P1(), x), n);
-  const long double xl = x;
-  const long double phi1 = rate_difference(p, 1, 0);
-  if (phi1 * xl < kMomentForwardBelow) {
-    // Forward chain on (M_0..M_n): M_j' = j M_{j-1} - Phi(j) M_j, M(0) = e0; shifted by Phi(n).
-    long double b[kMaxStates], k[kMaxStates], v[kMaxStates] = {1}, y[kMaxStates];
-    for (int j = 0; j <= n; ++j) {
-      b[j] = rate_difference(p, n, j);
-      k[j] = j;
-    }
-    chain_taylor(n + 1, b, k, xl, v, y);
-    return static_cast<double>(std::exp(-rate_difference(p, n, 0) * xl) * y[n]);
+// Forward chain on (M_0..M_n): M_j' = j M_{j-1} - Phi(j) M_j, M(0) = e0; diagonal shifted by Phi(n).
+long double moment_forward(const NoiseParameters& p, long double x, int n) {
+  long double b[kMaxStates] = {}, k[kMaxStates] = {}, v[kMaxStates] = {1}, y[kMaxStates] = {};
+  for (int j = 0; j <= n; ++j) {
+    b[j] = rate_difference(p, n, j);
+    k[j] = j;
   }
-  long double minf[kMaxStates];
-  asymptotic_moments(p, n, minf);
-  if (phi1 * xl > 1000) return static_cast<double>(minf[n]);  // R_n < e^{-1000} E S(inf)^n
-  // R_j = E S(inf)^j - E S(x)^j, j = 1..n: R_j' = j R_{j-1} - Phi(j) R_j, R(0) = E S(inf)^j.
-  // exp(x A) by scaling and squaring; each factor is a nonnegative Taylor sum.
+  chain_taylor(n + 1, b, k, x, v, y);
+  return std::exp(-rate_difference(p, n, 0) * x) * y[n];
+}
+
+// R_n(x) = E S(inf)^n - E S(x)^n >= 0. R_j, j = 1..n, obeys R_j' = j R_{j-1} - Phi(j) R_j with
+// R_j(0) = E S(inf)^j: exp(x A) by scaling and squaring, each factor a nonnegative Taylor sum.
+long double moment_complement(const NoiseParameters& p, long double x, int n, const long double* minf) {
   const long double phin = rate_difference(p, n, 0);
   int s = 0;
-  long double hstep = xl;
+  long double hstep = x;
   while (phin * hstep > 1) {
     hstep /= 2;
     ++s;
   }
-  long double b[kMaxStates], k[kMaxStates];
+  long double b[kMaxStates] = {}, k[kMaxStates] = {};
   for (int j = 1; j <= n; ++j) {
     b[j - 1] = rate_difference(p, n, j);
     k[j - 1] = j;
@@ -211,6 +206,21 @@ double raw_moment_unchecked(const NoiseParameters& p, double x, int n) {
   }
   long double rn = 0;
   for (int c = 0; c < n; ++c) rn += F[n - 1][c] * minf[c + 1];
+  return rn;
+}
+
+double raw_moment_unchecked(const NoiseParameters& p, double x, int n) {
+  if (p.deterministic()) return std::pow(psi(p.P1(), x), n);
+  const long double xl = x;
+  const long double phi1 = rate_difference(p, 1, 0);
+  if (phi1 * xl < kMomentForwardBelow) return static_cast<double>(moment_forward(p, xl, n));
+  long double minf[kMaxStates];
+  asymptotic_moments(p, n, minf);
+  if (phi1 * xl > 1000) return static_cast<double>(minf[n]);  // R_n < e^{-1000} E S(inf)^n
+  const long double rn = moment_complement(p, xl, n, minf);
+  // Where S(x)^n has not yet converged (R_n > E S(inf)^n / 2: heavy noise, Phi(1..n) clustered)
+  // the subtraction would cancel; the forward chain is then still short (Phi(n) x < about 60).
+  if (rn > minf[n] / 2) return static_cast<double>(moment_forward(p, xl, n));
   return static_cast<double>(minf[n] - rn);
 }
 
