@@ -1,6 +1,9 @@
 # janssen::md: 2D DEM engine for disks and ellipses. Knows nothing of janssen::core or estimation.
 add_library(janssen_md
   src/material.cpp
+  src/options.cpp
+  src/walls.cpp
+  src/system.cpp
 )
 add_library(janssen::md ALIAS janssen_md)
 set_target_properties(janssen_md PROPERTIES EXPORT_NAME md OUTPUT_NAME janssen_md)

@@ -1,0 +1,47 @@
+#pragma once
+// Engine settings: integrator, time step, threads, neighbour search and the selectable readings of
+// the paper's contact model. Every default is documented in docs/md.md.
+#include <cstdint>
+
+namespace janssen::md {
+
+enum class Integrator : std::uint8_t {
+  velocity_verlet,   // default: v += F dt/2m; x += v dt; F(x, v); v += F dt/2m
+  symplectic_euler,  // F(x, v); v += F dt/m; x += v dt
+  explicit_euler     // the paper's: F(x, v); x += v dt; v += F dt/m
+};
+
+// Cundall-Strack tangential spring when |Ft| would exceed mu |Fn|.
+enum class TangentialSlip : std::uint8_t {
+  reset_to_cap,  // default: spring rescaled so that the force equals the cap (sliding)
+  no_reset       // literal eq 3: force capped, spring keeps integrating
+};
+
+// Direction and point of application of the ellipse-ellipse normal force.
+enum class EllipseForce : std::uint8_t {
+  contact_normal,    // default: along the Perram-Wertheim normal at the PW contact point (torques)
+  line_of_centres    // literal: along the line joining the centres (no normal torque)
+};
+
+struct Options {
+  double time_step = 1e-5;               // dt [s]
+  Integrator integrator = Integrator::velocity_verlet;
+  int threads = 1;                       // OpenMP threads for the force loop (>= 1)
+  double neighbour_skin = 0.002;         // Verlet-list skin [m]; rebuild when a particle moved skin/2
+  // Stability check: refuse dt > max_time_step_fraction * pi sqrt(m_eff / k), m_eff = m/2
+  // (pair contact time without damping). 1/7 accepts 7e-5 s and refuses 1e-4 s for the paper's
+  // material (contact time 5.24e-4 s), matching the LAMMPS dt scan on a 2601-disk bed.
+  double max_time_step_fraction = 1.0 / 7.0;
+  bool allow_unstable_time_step = false; // true: skip the check (e.g. the paper's dt = 1e-4 phase)
+  TangentialSlip tangential_slip = TangentialSlip::reset_to_cap;
+  EllipseForce ellipse_force = EllipseForce::contact_normal;
+  // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (paper, LAMMPS).
+  bool clamp_attractive_normal_force = false;  // true: Fn = max(Fn, 0)
+  int pw_max_iterations = 60;            // Perram-Wertheim maximiser (Newton + bisection)
+  double pw_tolerance = 1e-13;           // stop when the bracket on lambda is below this
+
+  // Throws std::invalid_argument naming the field, its value and the constraint.
+  void validate() const;
+};
+
+}  // namespace janssen::md

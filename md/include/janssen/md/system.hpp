@@ -1,0 +1,94 @@
+#pragma once
+// The DEM engine: particles of one shape family, walls, contact records, integrator.
+//
+//   System sys(ShapeKind::ellipse, Material{}, Options{}, silo_walls(0.21));
+//   auto [a, b] = semi_axes_for_aspect(2.25);
+//   sys.add_particle({0.0, 0.5, 0.3, 0.0, 0.0, 0.0, a, b});
+//   sys.step(1000);
+//   for (const Contact& c : sys.contacts()) ...   // forces of the last evaluation
+//
+// Gravity acts along -y. Forces between particles and with walls follow contact_laws.hpp with the
+// geometry of contact_geometry.hpp. Results are deterministic and independent of the thread count:
+// per-pair forces are computed in parallel and each particle sums its contributions in a fixed
+// order (pairs by partner index, then walls by id).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "janssen/md/contact.hpp"
+#include "janssen/md/material.hpp"
+#include "janssen/md/options.hpp"
+#include "janssen/md/particles.hpp"
+#include "janssen/md/walls.hpp"
+
+namespace janssen::md {
+
+// Everything needed for an exact (bitwise) restart: particles with their last forces, contact
+// records, time. contacts holds every pair record whose bounding circles (radius a) overlap
+// (for disks: the touching pairs) and every touching particle-wall contact.
+struct State {
+  ShapeKind shape = ShapeKind::disk;
+  Particles particles;
+  std::vector<ContactHistory> contacts;
+  double time = 0;          // [s]
+  std::uint64_t steps = 0;  // steps taken
+};
+
+class System {
+ public:
+  // Throws std::invalid_argument if material or options fail validate(), a wall normal is not a
+  // unit vector, or options.time_step fails the stability check (see Options).
+  System(ShapeKind shape, const Material& material, const Options& options, std::vector<Wall> walls = {});
+  // Restart from a saved state (same checks; the state's shape is used).
+  System(const State& state, const Material& material, const Options& options, std::vector<Wall> walls = {});
+  ~System();
+  System(System&&) noexcept;
+  System& operator=(System&&) noexcept;
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  ShapeKind shape() const;
+  const Material& material() const;
+  const Options& options() const;
+  void set_options(const Options& options);  // validated and stability-checked like the constructor
+  const std::vector<Wall>& walls() const;
+
+  // Appends a particle; returns its index (indices never change). Its stored force is gravity
+  // alone (-m g along y), so place it clear of others. Throws std::invalid_argument for
+  // non-finite values, b <= 0, a < b, or a != b in a disk system.
+  std::size_t add_particle(const ParticleSpec& spec);
+  void set_velocity(std::size_t i, double vx, double vy, double omega);
+
+  std::size_t size() const;
+  const Particles& particles() const;
+
+  // Advances n steps of options().time_step with options().integrator.
+  void step(std::uint64_t n = 1);
+  double time() const;
+  std::uint64_t steps() const;
+
+  double translational_kinetic_energy() const;  // sum m v^2 / 2 [J]
+  double rotational_kinetic_energy() const;     // sum I omega^2 / 2 [J]
+  double kinetic_energy() const;                // the sum of both [J]
+
+  // Active contacts (overlap > 0) with the forces of the last force evaluation, particle pairs
+  // (ordered by i, then j) followed by wall contacts (by particle, then wall id). After a restart
+  // or add_particle, before the next step, they are evaluated from the current positions and
+  // velocities without changing any contact record.
+  std::vector<Contact> contacts() const;
+
+  State state() const;
+
+  // Undamped contact time pi sqrt(m_eff / k), m_eff = m/2 [s], and the largest dt accepted.
+  double contact_time() const;
+  double max_stable_time_step() const;
+
+  std::uint64_t neighbour_rebuilds() const;  // diagnostics: Verlet-list rebuilds so far
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace janssen::md
