@@ -1,32 +1,443 @@
-// IN PROGRESS: API skeleton; step() is not implemented yet.
 #include "janssen/md/system.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
+#include <string>
+
+#include <omp.h>
+
+#include "janssen/md/contact_geometry.hpp"
+#include "janssen/md/contact_laws.hpp"
 
 namespace janssen::md {
+
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Shape policies: the kernels are instantiated once per shape, so the disk instantiation holds no
+// ellipse code.
+struct DiskShape {
+  static constexpr bool is_ellipse = false;
+};
+struct EllipseShape {
+  static constexpr bool is_ellipse = true;
+};
+
+// Per-pair result of the force loop: force on i and the torques on i and j.
+struct PairForce {
+  double fx, fy, ti, tj;
+};
+// What Contact reports, written only for touching pairs / walls.
+struct ContactView {
+  double nx, ny, cx, cy, overlap, fn, ft;
+};
+
+}  // namespace
 
 struct System::Impl {
   ShapeKind shape;
   Material material;
   Options options;
   std::vector<Wall> walls;
+  ContactLaws laws;
   Particles p;
   double time = 0;
   std::uint64_t steps = 0;
+  std::uint64_t rebuilds = 0;
+
+  // Ellipse shape matrices A = R diag(a^2, b^2) R^T at the current angles.
+  std::vector<ShapeMatrix> shape_m;
+
+  // Verlet half list in CSR form, pairs (i, j > i) sorted by i then j; records aligned with it.
+  bool neighbours_valid = false;
+  std::vector<std::uint32_t> start;       // n + 1
+  std::vector<std::uint32_t> pair_i, pair_j;
+  std::vector<double> spring;             // Cundall-Strack xi [m]; 0 when not touching
+  std::vector<double> lambda;             // PW maximiser; 0.5 when bounding circles apart
+  std::vector<PairForce> pair_force;
+  std::vector<ContactView> pair_view;
+  std::vector<std::uint8_t> pair_touch;
+  std::vector<std::uint32_t> rev_start, rev_pair;  // pairs (k) where particle is j, sorted by i
+  std::vector<double> x_build, y_build;
+  double max_disp2 = 0;  // of the last drift, relative to the build positions
+
+  // Wall records: index i * walls.size() + w.
+  std::vector<double> wall_spring;
+  std::vector<ContactView> wall_view;
+  std::vector<std::uint8_t> wall_touch;
+
+  bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
+
+  std::vector<double> thread_max;  // per-thread scratch
+
+  void check_time_step() const {
+    if (options.allow_unstable_time_step) return;
+    const double limit = options.max_time_step_fraction * contact_time();
+    if (options.time_step > limit)
+      throw std::invalid_argument(
+          "janssen::md::System: Options::time_step = " + num(options.time_step) +
+          " s is unstable: expected <= max_time_step_fraction * pi sqrt(m_eff/k) = " + num(limit) +
+          " s (contact time " + num(contact_time()) +
+          " s); set Options::allow_unstable_time_step = true to override");
+  }
+  double contact_time() const { return M_PI * std::sqrt(0.5 * material.mass / material.normal_stiffness); }
+
+  void configure() {
+    material.validate();
+    options.validate();
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const double nn = walls[w].nx * walls[w].nx + walls[w].ny * walls[w].ny;
+      if (!(std::fabs(nn - 1.0) < 1e-12) || !std::isfinite(walls[w].offset))
+        throw std::invalid_argument("janssen::md::System: argument walls[" + std::to_string(w) +
+                                    "] is invalid: expected a unit normal (|n|^2 = " + num(nn) +
+                                    ") and a finite offset (" + num(walls[w].offset) + ")");
+    }
+    check_time_step();
+    laws = make_contact_laws(material, options);
+  }
+
+  void update_shape(std::size_t i) {
+    if (shape == ShapeKind::ellipse) shape_m[i] = shape_matrix(p.a[i], p.b[i], p.angle[i]);
+  }
+
+  // Cell list sized for the longest particle, then the half list with cutoff a_i + a_j + skin;
+  // records of pairs present before and after are carried over.
+  void rebuild() {
+    const std::size_t n = p.size();
+    const double skin = options.neighbour_skin;
+    double amax = 0, xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
+    for (std::size_t i = 0; i < n; ++i) {
+      amax = std::max(amax, p.a[i]);
+      xmin = std::min(xmin, p.x[i]);
+      xmax = std::max(xmax, p.x[i]);
+      ymin = std::min(ymin, p.y[i]);
+      ymax = std::max(ymax, p.y[i]);
+    }
+    std::vector<std::uint32_t> nstart(n + 1, 0), nj;
+    if (n > 0) {
+      double h = 2.0 * amax + skin;
+      const double ex = xmax - xmin, ey = ymax - ymin;
+      // Cap the grid at about 4n + 64 cells (a stray particle far away must not blow it up).
+      const double cells_max = 4.0 * static_cast<double>(n) + 64.0;
+      while ((std::floor(ex / h) + 1.0) * (std::floor(ey / h) + 1.0) > cells_max) h *= 1.5;
+      const int nx = static_cast<int>(std::floor(ex / h)) + 1, ny = static_cast<int>(std::floor(ey / h)) + 1;
+      std::vector<std::uint32_t> cell_of(n), cell_start(static_cast<std::size_t>(nx) * ny + 1, 0), items(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int cx = std::min(nx - 1, static_cast<int>((p.x[i] - xmin) / h));
+        const int cy = std::min(ny - 1, static_cast<int>((p.y[i] - ymin) / h));
+        cell_of[i] = static_cast<std::uint32_t>(cy * nx + cx);
+        ++cell_start[cell_of[i] + 1];
+      }
+      for (std::size_t c = 0; c + 1 < cell_start.size(); ++c) cell_start[c + 1] += cell_start[c];
+      {
+        std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+      }
+      nj.reserve(4 * n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int cx = static_cast<int>(cell_of[i] % nx), cy = static_cast<int>(cell_of[i] / nx);
+        const std::size_t first = nj.size();
+        for (int yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
+          for (int xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx) {
+            const std::size_t c = static_cast<std::size_t>(yy) * nx + xx;
+            for (std::uint32_t q = cell_start[c]; q < cell_start[c + 1]; ++q) {
+              const std::uint32_t j = items[q];
+              if (j <= i) continue;
+              const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], rc = p.a[i] + p.a[j] + skin;
+              if (dx * dx + dy * dy < rc * rc) nj.push_back(j);
+            }
+          }
+        std::sort(nj.begin() + static_cast<std::ptrdiff_t>(first), nj.end());
+        nstart[i + 1] = static_cast<std::uint32_t>(nj.size());
+      }
+    }
+    const std::size_t np = nj.size();
+    std::vector<std::uint32_t> ni(np);
+    std::vector<double> nspring(np, 0.0), nlambda(np, 0.5);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) ni[k] = static_cast<std::uint32_t>(i);
+      if (i + 1 >= start.size()) continue;  // particle added since the last build
+      std::uint32_t o = start[i];
+      const std::uint32_t oend = start[i + 1];
+      for (std::uint32_t k = nstart[i]; k < nstart[i + 1] && o < oend; ++k) {
+        while (o < oend && pair_j[o] < nj[k]) ++o;
+        if (o < oend && pair_j[o] == nj[k]) {
+          nspring[k] = spring[o];
+          nlambda[k] = lambda[o];
+        }
+      }
+    }
+    start.swap(nstart);
+    pair_i.swap(ni);
+    pair_j.swap(nj);
+    spring.swap(nspring);
+    lambda.swap(nlambda);
+    pair_force.assign(np, PairForce{0, 0, 0, 0});
+    pair_view.assign(np, ContactView{0, 0, 0, 0, 0, 0, 0});
+    pair_touch.assign(np, 0);
+    rev_start.assign(n + 1, 0);
+    for (std::size_t k = 0; k < np; ++k) ++rev_start[pair_j[k] + 1];
+    for (std::size_t i = 0; i < n; ++i) rev_start[i + 1] += rev_start[i];
+    rev_pair.resize(np);
+    {
+      std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
+      for (std::size_t k = 0; k < np; ++k) rev_pair[fill[pair_j[k]]++] = static_cast<std::uint32_t>(k);
+    }
+    x_build = p.x;
+    y_build = p.y;
+    max_disp2 = 0;
+    neighbours_valid = true;
+    ++rebuilds;
+  }
+
+  // Relative velocity of i's surface with respect to j's at the contact point c.
+  template <class S>
+  void pair_kernel(std::size_t k, double dt, double* spring_k, bool write_records) {
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
+    ContactGeometry g;
+    if constexpr (S::is_ellipse) {
+      const double rx = p.x[j] - p.x[i], ry = p.y[j] - p.y[i], rs = p.a[i] + p.a[j];
+      const bool near = rx * rx + ry * ry < rs * rs;
+      g = ellipse_ellipse_contact(p.x[i], p.y[i], p.a[i], shape_m[i], p.x[j], p.y[j], p.a[j], shape_m[j],
+                                  lambda[k], options.ellipse_force == EllipseForce::line_of_centres,
+                                  options.pw_max_iterations, options.pw_tolerance);
+      if (write_records) lambda[k] = near ? g.lambda : 0.5;
+    } else {
+      g = disk_disk_contact(p.x[i], p.y[i], p.a[i], p.x[j], p.y[j], p.a[j]);
+    }
+    if (!g.touching) {
+      *spring_k = 0.0;
+      pair_force[k] = PairForce{0, 0, 0, 0};
+      pair_touch[k] = 0;
+      return;
+    }
+    const double rix = g.cx - p.x[i], riy = g.cy - p.y[i];
+    const double rjx = g.cx - p.x[j], rjy = g.cy - p.y[j];
+    const double dvx = (p.vx[i] - p.omega[i] * riy) - (p.vx[j] - p.omega[j] * rjy);
+    const double dvy = (p.vy[i] + p.omega[i] * rix) - (p.vy[j] + p.omega[j] * rjx);
+    const double vn = dvx * g.nx + dvy * g.ny;
+    const double vt = -dvx * g.ny + dvy * g.nx;
+    const double fn = laws.normal.force(g.overlap, vn);
+    const double ft = laws.pair_tangential.force(*spring_k, vt, dt, fn);
+    const double fx = -fn * g.nx - ft * g.ny, fy = -fn * g.ny + ft * g.nx;
+    pair_force[k] = PairForce{fx, fy, rix * fy - riy * fx, -(rjx * fy - rjy * fx)};
+    pair_view[k] = ContactView{g.nx, g.ny, g.cx, g.cy, g.overlap, fn, ft};
+    pair_touch[k] = 1;
+  }
+
+  // Sum of the forces on particle q in canonical order: pairs with partners below q (ascending),
+  // pairs with partners above q (ascending), gravity, walls by id.
+  template <class S>
+  void particle_forces(std::size_t q, double dt, double* wall_spring_q, double& fx_out, double& fy_out,
+                       double& t_out) {
+    double fx = 0, fy = 0, t = 0;
+    for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1]; ++r) {
+      const PairForce& f = pair_force[rev_pair[r]];
+      fx -= f.fx;
+      fy -= f.fy;
+      t += f.tj;
+    }
+    for (std::uint32_t k = start[q]; k < start[q + 1]; ++k) {
+      const PairForce& f = pair_force[k];
+      fx += f.fx;
+      fy += f.fy;
+      t += f.ti;
+    }
+    fy -= p.mass[q] * material.gravity;
+    const std::size_t nw = walls.size();
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::size_t slot = q * nw + w;
+      ContactGeometry g;
+      if constexpr (S::is_ellipse)
+        g = ellipse_wall_contact(p.x[q], p.y[q], shape_m[q], walls[w]);
+      else
+        g = disk_wall_contact(p.x[q], p.y[q], p.a[q], walls[w]);
+      if (!g.touching) {
+        wall_spring_q[w] = 0.0;
+        wall_touch[slot] = 0;
+        continue;
+      }
+      const double rx = g.cx - p.x[q], ry = g.cy - p.y[q];
+      const double dvx = p.vx[q] - p.omega[q] * ry, dvy = p.vy[q] + p.omega[q] * rx;
+      const double vn = dvx * g.nx + dvy * g.ny;
+      const double vt = -dvx * g.ny + dvy * g.nx;
+      const double fn = laws.normal.force(g.overlap, vn);
+      const double ft = laws.wall_tangential.force(wall_spring_q[w], vt, dt, fn);
+      const double wx = -fn * g.nx - ft * g.ny, wy = -fn * g.ny + ft * g.nx;
+      fx += wx;
+      fy += wy;
+      t += rx * wy - ry * wx;
+      wall_view[slot] = ContactView{g.nx, g.ny, g.cx, g.cy, g.overlap, fn, ft};
+      wall_touch[slot] = 1;
+    }
+    fx_out = fx;
+    fy_out = fy;
+    t_out = t;
+  }
+
+  template <class S>
+  void run(std::uint64_t nsteps);
 };
 
-System::System(ShapeKind shape, const Material& material, const Options& options, std::vector<Wall> walls)
-    : impl_(new Impl{shape, material, options, std::move(walls), {}, 0, 0}) {
-  material.validate();
-  options.validate();
+template <class S>
+void System::Impl::run(std::uint64_t nsteps) {
+  const std::size_t n = p.size();
+  const double dt = options.time_step, half = 0.5 * dt;
+  const double lim2 = 0.25 * options.neighbour_skin * options.neighbour_skin;
+  const Integrator integ = options.integrator;
+  const int nthreads = options.threads;
+  const std::size_t nw = walls.size();
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+  thread_max.assign(static_cast<std::size_t>(nthreads) * 8, 0.0);
+  if (!neighbours_valid) rebuild();
+
+
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int tid = omp_get_thread_num();
+    double& my_max = thread_max[static_cast<std::size_t>(tid) * 8];  // padded against false sharing
+    for (std::uint64_t s = 0; s < nsteps; ++s) {
+      if (integ == Integrator::velocity_verlet) {
+        my_max = 0.0;
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t qq = 0; qq < sn; ++qq) {
+          const std::size_t q = static_cast<std::size_t>(qq);
+          const double im = half / p.mass[q];
+          p.vx[q] += p.fx[q] * im;
+          p.vy[q] += p.fy[q] * im;
+          p.omega[q] += p.torque[q] * (half / p.inertia[q]);
+          p.x[q] += p.vx[q] * dt;
+          p.y[q] += p.vy[q] * dt;
+          p.angle[q] += p.omega[q] * dt;
+          if constexpr (S::is_ellipse) shape_m[q] = shape_matrix(p.a[q], p.b[q], p.angle[q]);
+          const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
+          my_max = std::max(my_max, dx * dx + dy * dy);
+        }
+      }
+      // Every thread takes the same decision from the shared per-thread maxima.
+      double m2 = 0;
+      for (int t = 0; t < nthreads; ++t) m2 = std::max(m2, thread_max[static_cast<std::size_t>(t) * 8]);
+      if (m2 > lim2) {
+#pragma omp barrier
+#pragma omp single
+        rebuild();
+      }
+      const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(pair_i.size());
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t k = 0; k < np; ++k)
+        pair_kernel<S>(static_cast<std::size_t>(k), dt, &spring[static_cast<std::size_t>(k)], true);
+      if (integ != Integrator::velocity_verlet) my_max = 0.0;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t qq = 0; qq < sn; ++qq) {
+        const std::size_t q = static_cast<std::size_t>(qq);
+        double fx, fy, t;
+        particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, fx, fy, t);
+        p.fx[q] = fx;
+        p.fy[q] = fy;
+        p.torque[q] = t;
+        if (integ == Integrator::velocity_verlet) {
+          const double im = half / p.mass[q];
+          p.vx[q] += fx * im;
+          p.vy[q] += fy * im;
+          p.omega[q] += t * (half / p.inertia[q]);
+        } else {
+          const double im = dt / p.mass[q], ii = dt / p.inertia[q];
+          if (integ == Integrator::symplectic_euler) {
+            p.vx[q] += fx * im;
+            p.vy[q] += fy * im;
+            p.omega[q] += t * ii;
+            p.x[q] += p.vx[q] * dt;
+            p.y[q] += p.vy[q] * dt;
+            p.angle[q] += p.omega[q] * dt;
+          } else {  // explicit Euler: positions advance with the old velocities
+            p.x[q] += p.vx[q] * dt;
+            p.y[q] += p.vy[q] * dt;
+            p.angle[q] += p.omega[q] * dt;
+            p.vx[q] += fx * im;
+            p.vy[q] += fy * im;
+            p.omega[q] += t * ii;
+          }
+          if constexpr (S::is_ellipse) shape_m[q] = shape_matrix(p.a[q], p.b[q], p.angle[q]);
+          const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
+          my_max = std::max(my_max, dx * dx + dy * dy);
+        }
+      }
+      // implicit barrier: forces and thread_max complete before the next step reads them
+    }
+  }
+  // One scan for non-finite values (never return a silent NaN).
+  for (std::size_t q = 0; q < n; ++q)
+    if (!(std::isfinite(p.x[q]) && std::isfinite(p.y[q]) && std::isfinite(p.vx[q]) && std::isfinite(p.vy[q]) &&
+          std::isfinite(p.omega[q]) && std::isfinite(p.angle[q]))) {
+
+      throw std::runtime_error("janssen::md::System::step: non-finite state of particle " + std::to_string(q) +
+                               " after step " + std::to_string(steps + nsteps) +
+                               " (time step too large or particles placed deeply overlapping)");
+    }
+  double m2 = 0;
+  for (int t = 0; t < nthreads; ++t) m2 = std::max(m2, thread_max[static_cast<std::size_t>(t) * 8]);
+  max_disp2 = m2;
+  if (max_disp2 > lim2) neighbours_valid = false;
 }
+
+System::System(ShapeKind shape, const Material& material, const Options& options, std::vector<Wall> walls)
+    : impl_(new Impl{}) {
+  impl_->shape = shape;
+  impl_->material = material;
+  impl_->options = options;
+  impl_->walls = std::move(walls);
+  impl_->configure();
+}
+
 System::System(const State& state, const Material& material, const Options& options, std::vector<Wall> walls)
     : System(state.shape, material, options, std::move(walls)) {
-  impl_->p = state.particles;
-  impl_->time = state.time;
-  impl_->steps = state.steps;
+  Impl& m = *impl_;
+  const Particles& s = state.particles;
+  const std::size_t n = s.size();
+  auto same = [n](const std::vector<double>& v) { return v.size() == n; };
+  if (!(same(s.y) && same(s.angle) && same(s.vx) && same(s.vy) && same(s.omega) && same(s.a) && same(s.b) &&
+        same(s.mass) && same(s.inertia) && same(s.fx) && same(s.fy) && same(s.torque)))
+    throw std::invalid_argument("janssen::md::System: argument state.particles is invalid: expected all arrays of "
+                                "length " + std::to_string(n));
+  m.p = s;
+  m.time = state.time;
+  m.steps = state.steps;
+  m.shape_m.resize(m.shape == ShapeKind::ellipse ? n : 0);
+  for (std::size_t i = 0; i < n; ++i) m.update_shape(i);
+  m.wall_spring.assign(n * m.walls.size(), 0.0);
+  m.wall_view.assign(n * m.walls.size(), ContactView{0, 0, 0, 0, 0, 0, 0});
+  m.wall_touch.assign(n * m.walls.size(), 0);
+  m.rebuild();
+  for (const ContactHistory& c : state.contacts) {
+    if (c.i >= n) throw std::invalid_argument("janssen::md::System: state.contacts entry with particle index " +
+                                              std::to_string(c.i) + " >= " + std::to_string(n));
+    if (c.kind == ContactKind::particle_wall) {
+      if (c.j >= m.walls.size())
+        throw std::invalid_argument("janssen::md::System: state.contacts entry with wall id " +
+                                    std::to_string(c.j) + " >= " + std::to_string(m.walls.size()));
+      m.wall_spring[c.i * m.walls.size() + c.j] = c.tangential_displacement;
+      continue;
+    }
+    const auto b = m.pair_j.begin() + m.start[c.i], e = m.pair_j.begin() + m.start[c.i + 1];
+    const auto it = std::lower_bound(b, e, c.j);
+    if (it == e || *it != c.j)
+      throw std::invalid_argument("janssen::md::System: state.contacts pair (" + std::to_string(c.i) + ", " +
+                                  std::to_string(c.j) + ") is not within the neighbour cutoff of the state");
+    const std::size_t k = static_cast<std::size_t>(it - m.pair_j.begin());
+    m.spring[k] = c.tangential_displacement;
+    m.lambda[k] = c.lambda;
+  }
+  m.view_fresh = false;
 }
+
 System::~System() = default;
 System::System(System&&) noexcept = default;
 System& System::operator=(System&&) noexcept = default;
@@ -34,36 +445,186 @@ System& System::operator=(System&&) noexcept = default;
 ShapeKind System::shape() const { return impl_->shape; }
 const Material& System::material() const { return impl_->material; }
 const Options& System::options() const { return impl_->options; }
-void System::set_options(const Options& o) { o.validate(); impl_->options = o; }
+void System::set_options(const Options& o) {
+  Options old = impl_->options;
+  impl_->options = o;
+  try {
+    impl_->configure();
+  } catch (...) {
+    impl_->options = old;
+    impl_->configure();
+    throw;
+  }
+  impl_->neighbours_valid = false;  // the skin may have changed
+}
 const std::vector<Wall>& System::walls() const { return impl_->walls; }
 std::size_t System::size() const { return impl_->p.size(); }
 const Particles& System::particles() const { return impl_->p; }
 double System::time() const { return impl_->time; }
 std::uint64_t System::steps() const { return impl_->steps; }
+std::uint64_t System::neighbour_rebuilds() const { return impl_->rebuilds; }
 
 std::size_t System::add_particle(const ParticleSpec& s) {
-  Particles& p = impl_->p;
-  const double m = impl_->material.mass;
-  p.x.push_back(s.x); p.y.push_back(s.y); p.angle.push_back(s.angle);
-  p.vx.push_back(s.vx); p.vy.push_back(s.vy); p.omega.push_back(s.omega);
-  p.a.push_back(s.a); p.b.push_back(s.b);
-  p.mass.push_back(m); p.inertia.push_back(m * (s.a * s.a + s.b * s.b) / 4);
-  p.fx.push_back(0); p.fy.push_back(-m * impl_->material.gravity); p.torque.push_back(0);
+  const char* bad = nullptr;
+  double val = 0;
+  const double f[] = {s.x, s.y, s.angle, s.vx, s.vy, s.omega, s.a, s.b};
+  const char* names[] = {"x", "y", "angle", "vx", "vy", "omega", "a", "b"};
+  for (int k = 0; k < 8; ++k)
+    if (!std::isfinite(f[k])) {
+      bad = names[k];
+      val = f[k];
+    }
+  if (bad)
+    throw std::invalid_argument(std::string("janssen::md::System::add_particle: argument spec.") + bad + " = " +
+                                num(val) + " is invalid: expected a finite value");
+  if (!(s.b > 0 && s.a >= s.b))
+    throw std::invalid_argument("janssen::md::System::add_particle: argument spec.(a, b) = (" + num(s.a) + ", " +
+                                num(s.b) + ") is invalid: expected a >= b > 0");
+  if (impl_->shape == ShapeKind::disk && s.a != s.b)
+    throw std::invalid_argument("janssen::md::System::add_particle: argument spec.(a, b) = (" + num(s.a) + ", " +
+                                num(s.b) + ") is invalid: expected a == b in a disk system");
+  if (impl_->p.size() >= std::numeric_limits<std::uint32_t>::max() - 1)
+    throw std::invalid_argument("janssen::md::System::add_particle: too many particles");
+  Impl& m = *impl_;
+  Particles& p = m.p;
+  const double mass = m.material.mass;
+  p.x.push_back(s.x);
+  p.y.push_back(s.y);
+  p.angle.push_back(s.angle);
+  p.vx.push_back(s.vx);
+  p.vy.push_back(s.vy);
+  p.omega.push_back(s.omega);
+  p.a.push_back(s.a);
+  p.b.push_back(s.b);
+  p.mass.push_back(mass);
+  p.inertia.push_back(mass * (s.a * s.a + s.b * s.b) / 4.0);
+  p.fx.push_back(0.0);
+  p.fy.push_back(-mass * m.material.gravity);
+  p.torque.push_back(0.0);
+  if (m.shape == ShapeKind::ellipse) m.shape_m.push_back(shape_matrix(s.a, s.b, s.angle));
+  for (std::size_t w = 0; w < m.walls.size(); ++w) {
+    m.wall_spring.push_back(0.0);
+    m.wall_view.push_back(ContactView{0, 0, 0, 0, 0, 0, 0});
+    m.wall_touch.push_back(0);
+  }
+  m.neighbours_valid = false;
+  m.view_fresh = false;
   return p.size() - 1;
 }
+
 void System::set_velocity(std::size_t i, double vx, double vy, double omega) {
-  impl_->p.vx.at(i) = vx; impl_->p.vy.at(i) = vy; impl_->p.omega.at(i) = omega;
+  if (i >= size())
+    throw std::invalid_argument("janssen::md::System::set_velocity: argument i = " + std::to_string(i) +
+                                " is invalid: expected < " + std::to_string(size()));
+  if (!(std::isfinite(vx) && std::isfinite(vy) && std::isfinite(omega)))
+    throw std::invalid_argument("janssen::md::System::set_velocity: arguments (vx, vy, omega) = (" + num(vx) + ", " +
+                                num(vy) + ", " + num(omega) + ") are invalid: expected finite values");
+  impl_->p.vx[i] = vx;
+  impl_->p.vy[i] = vy;
+  impl_->p.omega[i] = omega;
+  impl_->view_fresh = false;
 }
-void System::step(std::uint64_t) { throw std::logic_error("janssen::md::System::step: in progress"); }
-double System::translational_kinetic_energy() const { return 0; }
-double System::rotational_kinetic_energy() const { return 0; }
-double System::kinetic_energy() const { return 0; }
-std::vector<Contact> System::contacts() const { return {}; }
-State System::state() const { return {impl_->shape, impl_->p, {}, impl_->time, impl_->steps}; }
-double System::contact_time() const {
-  return M_PI * std::sqrt(0.5 * impl_->material.mass / impl_->material.normal_stiffness);
+
+void System::step(std::uint64_t n) {
+  if (n == 0) return;
+  if (impl_->shape == ShapeKind::disk)
+    impl_->run<DiskShape>(n);
+  else
+    impl_->run<EllipseShape>(n);
+  impl_->steps += n;
+  impl_->time += static_cast<double>(n) * impl_->options.time_step;  // t = steps dt (no drift)
+  impl_->view_fresh = true;
 }
+
+double System::translational_kinetic_energy() const {
+  const Particles& p = impl_->p;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) e += p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+  return 0.5 * e;
+}
+double System::rotational_kinetic_energy() const {
+  const Particles& p = impl_->p;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) e += p.inertia[i] * p.omega[i] * p.omega[i];
+  return 0.5 * e;
+}
+double System::kinetic_energy() const { return translational_kinetic_energy() + rotational_kinetic_energy(); }
+
+std::vector<Contact> System::contacts() const {
+  Impl& m = *impl_;
+  const std::size_t n = m.p.size(), nw = m.walls.size();
+  if (!m.view_fresh) {
+    // Evaluate at the current state on copies of the springs: no record changes.
+    if (!m.neighbours_valid) m.rebuild();
+    std::vector<double> springs = m.spring, wsprings = m.wall_spring, lambdas = m.lambda;
+    for (std::size_t k = 0; k < m.pair_i.size(); ++k) {
+      if (m.shape == ShapeKind::disk)
+        m.pair_kernel<DiskShape>(k, 0.0, &springs[k], false);
+      else
+        m.pair_kernel<EllipseShape>(k, 0.0, &springs[k], false);
+    }
+    for (std::size_t q = 0; q < n; ++q) {
+      double fx, fy, t;
+      if (m.shape == ShapeKind::disk)
+        m.particle_forces<DiskShape>(q, 0.0, nw ? &wsprings[q * nw] : nullptr, fx, fy, t);
+      else
+        m.particle_forces<EllipseShape>(q, 0.0, nw ? &wsprings[q * nw] : nullptr, fx, fy, t);
+    }
+    m.lambda = lambdas;
+    m.view_fresh = true;
+  }
+  std::vector<Contact> out;
+  auto emit = [&](ContactKind kind, std::uint32_t i, std::uint32_t j, const ContactView& v, double xi, double lam) {
+    Contact c;
+    c.kind = kind;
+    c.i = i;
+    c.j = j;
+    c.nx = v.nx;
+    c.ny = v.ny;
+    c.cx = v.cx;
+    c.cy = v.cy;
+    c.overlap = v.overlap;
+    c.normal_force = v.fn;
+    c.tangential_force = v.ft;
+    c.fx = -v.fn * v.nx - v.ft * v.ny;
+    c.fy = -v.fn * v.ny + v.ft * v.nx;
+    c.tangential_displacement = xi;
+    c.lambda = lam;
+    out.push_back(c);
+  };
+  for (std::size_t k = 0; k < m.pair_i.size(); ++k)
+    if (m.pair_touch[k])
+      emit(ContactKind::particle_particle, m.pair_i[k], m.pair_j[k], m.pair_view[k], m.spring[k],
+           m.shape == ShapeKind::ellipse ? m.lambda[k] : 0.5);
+  for (std::size_t q = 0; q < n; ++q)
+    for (std::size_t w = 0; w < nw; ++w)
+      if (m.wall_touch[q * nw + w])
+        emit(ContactKind::particle_wall, static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(w),
+             m.wall_view[q * nw + w], m.wall_spring[q * nw + w], 0.5);
+  return out;
+}
+
+State System::state() const {
+  const Impl& m = *impl_;
+  State s;
+  s.shape = m.shape;
+  s.particles = m.p;
+  s.time = m.time;
+  s.steps = m.steps;
+  // Records that differ from the fresh-contact defaults (xi = 0, lambda = 0.5).
+  for (std::size_t k = 0; k < m.pair_i.size(); ++k)
+    if (m.spring[k] != 0.0 || m.lambda[k] != 0.5)
+      s.contacts.push_back({ContactKind::particle_particle, m.pair_i[k], m.pair_j[k], m.spring[k], m.lambda[k]});
+  const std::size_t nw = m.walls.size();
+  for (std::size_t q = 0; q < m.p.size(); ++q)
+    for (std::size_t w = 0; w < nw; ++w)
+      if (m.wall_spring[q * nw + w] != 0.0)
+        s.contacts.push_back({ContactKind::particle_wall, static_cast<std::uint32_t>(q),
+                              static_cast<std::uint32_t>(w), m.wall_spring[q * nw + w], 0.5});
+  return s;
+}
+
+double System::contact_time() const { return impl_->contact_time(); }
 double System::max_stable_time_step() const { return impl_->options.max_time_step_fraction * contact_time(); }
-std::uint64_t System::neighbour_rebuilds() const { return 0; }
 
 }  // namespace janssen::md

@@ -1,1 +1,5 @@
 # Tests of this area are added here.
+janssen_add_catch_test(test_md
+  SOURCES test_md_laws.cpp test_md_geometry.cpp test_md_dynamics.cpp
+  LIBS janssen::md janssen_random123 OpenMP::OpenMP_CXX
+  LABELS md)
