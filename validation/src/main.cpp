@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   CLI::App app{"janssen: stochastic Janssen silo-pressure model, DEM silo filling and estimation"};
   app.set_version_flag("--version", std::string("janssen ") + JANSSEN_VERSION);
   app.require_subcommand(1);
+  janssen::cli::register_fill(app);
+  janssen::cli::register_measure(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

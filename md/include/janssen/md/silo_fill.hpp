@@ -1,0 +1,131 @@
+#pragma once
+// The paper's drip filling of a flat-bottomed silo (section 2.1): particles are released one at a
+// time from the centre of the silo a little above the current top particle, with a small random
+// velocity and spin; the next is released when a trigger on the kinetic energy fires. The fill runs
+// at a larger time step; after the last drop the state is restarted at a smaller time step and
+// relaxed until the kinetic energy falls below a final threshold.
+//
+// Random numbers: Philox4x64 keyed by (seed, streams::silo_drop), counter = drop index, so a drop's
+// release state does not depend on the thread count or on a checkpoint/resume.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "janssen/md/material.hpp"
+#include "janssen/md/options.hpp"
+#include "janssen/md/system.hpp"
+
+namespace janssen::md {
+
+namespace streams {
+// In the range random_streams.hpp reserves for the silo filling protocol.
+constexpr std::uint32_t silo_drop = 0x4D440100;  // release velocity, spin and orientation of drop k
+}  // namespace streams
+
+// When the next particle is released (all energies translational + rotational).
+enum class DropTrigger : std::uint8_t {
+  mean_kinetic_energy,  // paper: KE / N < ke_per_particle (fires ever earlier as N grows)
+  max_kinetic_energy,   // default: max over particles of KE_i < ke_max (does not weaken with N)
+  last_particle_at_rest // KE of the particle released last < ke_max
+};
+
+struct SiloFillOptions {
+  // Silo and particles.
+  double half_width = 0.2;         // R [m] (paper Table 1: 2R = 40 cm for e = 1)
+  double aspect = 1.0;             // e = a/b >= 1
+  double ab_product = 1e-4;        // a b [m^2] (paper: 1 cm^2)
+  std::uint64_t particles = 2601;  // N to drop (>= 1)
+  std::uint64_t seed = 1;          // Philox key
+
+  // Release: centre at x = 0 (plus a uniform jitter in [-release_jitter, release_jitter] a), height
+  // y = (highest particle point, or the floor y = 0 when empty) + release_gap * a.
+  double release_gap = 2.0;        // in units of a (> 1: clear of the pile); LAMMPS peer: 2 (centre 3 r above the top centre)
+  double release_jitter = 0.0;     // in units of a, >= 0
+  double release_speed = 0.05;     // velocity components uniform in [-v, v] [m/s], >= 0
+  double release_spin = 5.0;       // spin uniform in [-w, w] [rad/s], >= 0
+  bool random_orientation = true;  // ellipses: angle uniform in [0, pi) (else 0)
+
+  // Trigger for the next drop, checked every check_interval seconds of simulated time.
+  DropTrigger trigger = DropTrigger::max_kinetic_energy;
+  double ke_per_particle = 1e-7;   // [J] for mean_kinetic_energy (LAMMPS peer: 1e-4 m g r)
+  double ke_max = 1e-6;            // [J] for max_kinetic_energy and last_particle_at_rest
+  double check_interval = 1e-3;    // [s] of simulated time between trigger checks (> 0)
+  double min_drop_interval = 0.0;  // [s] no drop earlier than this after the previous one (>= 0)
+  double max_drop_interval = 2.0;  // [s] drop anyway after this (counted in FillProgress::timeouts)
+
+  // Time steps: fill_time_step while dropping, relax_time_step for the final relaxation (paper 1e-4
+  // then 1e-5 s; the engine refuses dt above its stability bound unless allow_unstable_time_step).
+  double fill_time_step = 5e-5;    // [s]
+  double relax_time_step = 1e-5;   // [s]
+  bool allow_unstable_time_step = false;
+  bool keep_velocities_at_restart = true;  // false: the paper's restart, velocities set to zero
+
+  // Relaxation: run at relax_time_step until KE / N < relax_ke_per_particle and max KE_i <
+  // relax_ke_max (both checked every check_interval), at least relax_min_time, at most relax_max_time.
+  double relax_ke_per_particle = 1e-9;  // [J]
+  double relax_ke_max = 1e-8;           // [J]
+  double relax_min_time = 0.01;         // [s]
+  double relax_max_time = 10.0;         // [s]; exceeded: FillProgress::relaxed = false (not an error)
+
+  // Engine.
+  int threads = 1;
+
+  // Throws std::invalid_argument naming the field, its value and the constraint.
+  void validate() const;
+};
+
+enum class FillPhase : std::uint8_t { dropping = 0, relaxing = 1, done = 2 };
+
+// What the fill loop reports (to the progress callback) and keeps in checkpoints.
+struct FillProgress {
+  FillPhase phase = FillPhase::dropping;
+  std::uint64_t dropped = 0;        // particles released so far
+  std::uint64_t timeouts = 0;       // drops forced by max_drop_interval
+  std::uint64_t steps = 0;          // engine steps so far (both phases)
+  double time = 0;                  // simulated time [s]
+  double last_drop_time = 0;        // simulated time of the last release [s]
+  double relax_start_time = 0;      // simulated time the relaxation began [s]
+  double kinetic_energy = 0;        // total at the last check [J]
+  double max_particle_kinetic_energy = 0;  // [J]
+  bool relaxed = false;             // relaxation reached its thresholds
+};
+
+// The fill loop. It steps the engine in chunks of check_interval, evaluates the trigger after each
+// chunk, releases the next particle or switches phase, then calls the progress callback; a
+// checkpoint taken in the callback (state() + progress()) resumes bit-identically for the same
+// thread count.
+class SiloFill {
+ public:
+  // Empty silo (walls silo_walls(half_width)). `engine` supplies the integrator and the readings of
+  // the model; its time_step and threads are replaced by the fill's. Throws std::invalid_argument
+  // from the validate() of each argument or the engine's time-step check.
+  SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine);
+  // Resumes from a checkpoint (state and progress as returned by state() and progress()).
+  SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine, const State& state,
+           const FillProgress& progress);
+  ~SiloFill();
+  SiloFill(SiloFill&&) noexcept;
+  SiloFill& operator=(SiloFill&&) noexcept;
+
+  // Runs until the filling is done, or until on_check returns false (the loop then returns at a
+  // check boundary and can be continued by calling run again). Returns true when done.
+  bool run(const std::function<bool(const FillProgress&)>& on_check = {});
+
+  const FillProgress& progress() const;
+  const System& system() const;
+  State state() const;
+  const SiloFillOptions& options() const;
+  // Semi-axes (a, b) of the particles [m].
+  double a() const;
+  double b() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Highest point of an ellipse (a, b) at angle theta above its centre: sqrt(a^2 sin^2 + b^2 cos^2).
+double ellipse_half_height(double a, double b, double angle);
+
+}  // namespace janssen::md

@@ -1,0 +1,229 @@
+#include "janssen/md/silo_fill.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include <Random123/philox.h>
+
+#include "janssen/md/particles.hpp"
+#include "janssen/md/walls.hpp"
+
+namespace janssen::md {
+
+namespace {
+
+void require(bool ok, const char* field, double value, const char* constraint) {
+  if (ok) return;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  throw std::invalid_argument(std::string("janssen::md::SiloFillOptions: field ") + field + " = " + buf +
+                              " is invalid: expected " + constraint);
+}
+
+bool pos(double v) { return std::isfinite(v) && v > 0; }
+bool nonneg(double v) { return std::isfinite(v) && v >= 0; }
+
+}  // namespace
+
+void SiloFillOptions::validate() const {
+  require(pos(half_width), "half_width", half_width, "a finite value > 0 [m]");
+  require(std::isfinite(aspect) && aspect >= 1, "aspect", aspect, "a finite value >= 1");
+  require(pos(ab_product), "ab_product", ab_product, "a finite value > 0 [m^2]");
+  require(particles >= 1, "particles", double(particles), "at least 1");
+  require(std::isfinite(release_gap) && release_gap > 1, "release_gap", release_gap, "a finite value > 1");
+  require(nonneg(release_jitter), "release_jitter", release_jitter, "a finite value >= 0");
+  require(nonneg(release_speed), "release_speed", release_speed, "a finite value >= 0 [m/s]");
+  require(nonneg(release_spin), "release_spin", release_spin, "a finite value >= 0 [rad/s]");
+  require(pos(ke_per_particle), "ke_per_particle", ke_per_particle, "a finite value > 0 [J]");
+  require(pos(ke_max), "ke_max", ke_max, "a finite value > 0 [J]");
+  require(pos(check_interval), "check_interval", check_interval, "a finite value > 0 [s]");
+  require(nonneg(min_drop_interval), "min_drop_interval", min_drop_interval, "a finite value >= 0 [s]");
+  require(pos(max_drop_interval) && max_drop_interval >= min_drop_interval, "max_drop_interval", max_drop_interval,
+          "a finite value > 0 and >= min_drop_interval [s]");
+  require(pos(fill_time_step) && fill_time_step <= check_interval, "fill_time_step", fill_time_step,
+          "a finite value > 0 and <= check_interval [s]");
+  require(pos(relax_time_step) && relax_time_step <= check_interval, "relax_time_step", relax_time_step,
+          "a finite value > 0 and <= check_interval [s]");
+  require(pos(relax_ke_per_particle), "relax_ke_per_particle", relax_ke_per_particle, "a finite value > 0 [J]");
+  require(pos(relax_ke_max), "relax_ke_max", relax_ke_max, "a finite value > 0 [J]");
+  require(nonneg(relax_min_time), "relax_min_time", relax_min_time, "a finite value >= 0 [s]");
+  require(pos(relax_max_time) && relax_max_time >= relax_min_time, "relax_max_time", relax_max_time,
+          "a finite value > 0 and >= relax_min_time [s]");
+  require(threads >= 1, "threads", double(threads), "at least 1");
+  // The drip must fit between the walls: the release point needs 2a of room.
+  const double a = std::sqrt(ab_product * aspect);
+  require(2 * half_width > 2 * a * (1 + release_jitter), "half_width", half_width,
+          "a silo wider than the particle's major axis 2a (1 + release_jitter)");
+}
+
+double ellipse_half_height(double a, double b, double angle) {
+  const double s = std::sin(angle), c = std::cos(angle);
+  return std::sqrt(a * a * s * s + b * b * c * c);
+}
+
+namespace {
+
+constexpr double pi = 3.141592653589793238462643383279502884;
+
+// Uniform in [0, 1) from the top 53 bits.
+double unit(std::uint64_t u) { return double(u >> 11) * 0x1.0p-53; }
+
+Options engine_for(const Options& base, const SiloFillOptions& f, double dt) {
+  Options o = base;
+  o.time_step = dt;
+  o.threads = f.threads;
+  o.allow_unstable_time_step = base.allow_unstable_time_step || f.allow_unstable_time_step;
+  return o;
+}
+
+std::uint64_t steps_per_check(double interval, double dt) {
+  return std::max<std::uint64_t>(1, std::uint64_t(std::llround(interval / dt)));
+}
+
+}  // namespace
+
+struct SiloFill::Impl {
+  SiloFillOptions opt;
+  Options engine;
+  System sys;
+  FillProgress prog;
+  double a = 0, b = 0;
+  std::size_t last_index = 0;
+
+  Impl(const SiloFillOptions& o, const Options& e, System s)
+      : opt(o), engine(e), sys(std::move(s)) {
+    std::tie(a, b) = semi_axes_for_aspect(o.aspect, o.ab_product);
+  }
+
+  // Per-particle kinetic energies: total and maximum; also the last particle's.
+  void kinetic(double& total, double& max, double& last) const {
+    const Particles& p = sys.particles();
+    total = 0;
+    max = 0;
+    last = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double e = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
+      total += e;
+      max = std::max(max, e);
+      if (i + 1 == p.size()) last = e;
+    }
+  }
+
+  void drop() {
+    const Particles& p = sys.particles();
+    double top = 0;  // floor at y = 0
+    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]));
+    using rng = r123::Philox4x64;
+    const rng::key_type key = {{opt.seed, streams::silo_drop}};
+    const rng::ctr_type c0 = {{prog.dropped, 0, 0, 0}}, c1 = {{prog.dropped, 1, 0, 0}};
+    rng gen;
+    const rng::ctr_type r0 = gen(c0, key), r1 = gen(c1, key);
+    ParticleSpec spec;
+    spec.a = a;
+    spec.b = b;
+    spec.x = opt.release_jitter * a * (2 * unit(r1[0]) - 1);
+    spec.y = top + opt.release_gap * a;
+    spec.vx = opt.release_speed * (2 * unit(r0[0]) - 1);
+    spec.vy = opt.release_speed * (2 * unit(r0[1]) - 1);
+    spec.omega = opt.release_spin * (2 * unit(r0[2]) - 1);
+    spec.angle = (opt.random_orientation && a != b) ? pi * unit(r0[3]) : 0.0;
+    last_index = sys.add_particle(spec);
+    ++prog.dropped;
+    prog.last_drop_time = sys.time();
+  }
+
+  void start_relaxation() {
+    sys.set_options(engine_for(engine, opt, opt.relax_time_step));
+    if (!opt.keep_velocities_at_restart)
+      for (std::size_t i = 0; i < sys.size(); ++i) sys.set_velocity(i, 0, 0, 0);
+    prog.phase = FillPhase::relaxing;
+    prog.relax_start_time = sys.time();
+  }
+
+  // One chunk of check_interval, then the trigger. Returns false when done.
+  bool advance() {
+    if (prog.phase == FillPhase::done) return false;
+    const double dt = prog.phase == FillPhase::dropping ? opt.fill_time_step : opt.relax_time_step;
+    sys.step(steps_per_check(opt.check_interval, dt));
+    double total, max, last;
+    kinetic(total, max, last);
+    const double n = double(std::max<std::size_t>(1, sys.size()));
+    prog.time = sys.time();
+    prog.steps = sys.steps();
+    prog.kinetic_energy = total;
+    prog.max_particle_kinetic_energy = max;
+    if (prog.phase == FillPhase::dropping) {
+      const double since = prog.time - prog.last_drop_time;
+      bool fire = false;
+      switch (opt.trigger) {
+        case DropTrigger::mean_kinetic_energy: fire = total / n < opt.ke_per_particle; break;
+        case DropTrigger::max_kinetic_energy: fire = max < opt.ke_max; break;
+        case DropTrigger::last_particle_at_rest: fire = last < opt.ke_max; break;
+      }
+      fire = fire && since >= opt.min_drop_interval;
+      const bool timeout = !fire && since >= opt.max_drop_interval;
+      if (fire || timeout) {
+        if (timeout) ++prog.timeouts;
+        if (prog.dropped < opt.particles) drop();
+        else start_relaxation();
+      }
+    } else {
+      const double since = prog.time - prog.relax_start_time;
+      const bool quiet = total / n < opt.relax_ke_per_particle && max < opt.relax_ke_max;
+      if (since >= opt.relax_min_time && quiet) {
+        prog.relaxed = true;
+        prog.phase = FillPhase::done;
+      } else if (since >= opt.relax_max_time) {
+        prog.phase = FillPhase::done;
+      }
+    }
+    return prog.phase != FillPhase::done;
+  }
+};
+
+SiloFill::SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine) {
+  options.validate();
+  impl_ = std::make_unique<Impl>(options, engine,
+                                 System(ShapeKind(options.aspect == 1.0 ? ShapeKind::disk : ShapeKind::ellipse), material,
+                                        engine_for(engine, options, options.fill_time_step),
+                                        silo_walls(options.half_width)));
+  impl_->drop();
+}
+
+SiloFill::SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine, const State& state,
+                   const FillProgress& progress) {
+  options.validate();
+  if (progress.dropped != state.particles.size())
+    throw std::invalid_argument("janssen::md::SiloFill: argument progress.dropped = " + std::to_string(progress.dropped) +
+                                " is invalid: expected the number of particles in the state (" +
+                                std::to_string(state.particles.size()) + ")");
+  const double dt = progress.phase == FillPhase::dropping ? options.fill_time_step : options.relax_time_step;
+  impl_ = std::make_unique<Impl>(options, engine,
+                                 System(state, material, engine_for(engine, options, dt), silo_walls(options.half_width)));
+  impl_->prog = progress;
+  impl_->last_index = state.particles.size() == 0 ? 0 : state.particles.size() - 1;
+}
+
+SiloFill::~SiloFill() = default;
+SiloFill::SiloFill(SiloFill&&) noexcept = default;
+SiloFill& SiloFill::operator=(SiloFill&&) noexcept = default;
+
+bool SiloFill::run(const std::function<bool(const FillProgress&)>& on_check) {
+  while (impl_->advance()) {
+    if (on_check && !on_check(impl_->prog)) return false;
+  }
+  if (on_check) on_check(impl_->prog);
+  return true;
+}
+
+const FillProgress& SiloFill::progress() const { return impl_->prog; }
+const System& SiloFill::system() const { return impl_->sys; }
+State SiloFill::state() const { return impl_->sys.state(); }
+const SiloFillOptions& SiloFill::options() const { return impl_->opt; }
+double SiloFill::a() const { return impl_->a; }
+double SiloFill::b() const { return impl_->b; }
+
+}  // namespace janssen::md

@@ -1,0 +1,415 @@
+#include "janssen/md/state_io.hpp"
+
+#include <ctime>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <system_error>
+
+#include <unistd.h>
+
+#include "h5.hpp"
+
+namespace janssen::md {
+
+namespace {
+
+constexpr std::int64_t format_version = 1;
+
+std::string now_utc() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Writes through a temporary beside `path`, renamed onto it only after a clean close.
+void atomically(const std::string& path, const std::function<void(h5::File&)>& body) {
+  namespace fs = std::filesystem;
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::error_code ec;
+  try {
+    h5::File f = h5::File::create(tmp);
+    body(f);
+    f.close();
+    fs::rename(tmp, path);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+void write_provenance(h5::File& f, const Provenance& p) {
+  f.attr("/", "program_version", p.program_version);
+  f.attr("/", "created_utc", p.created_utc.empty() ? now_utc() : p.created_utc);
+  f.attr("/", "command_line", p.command_line);
+  f.attr("/", "seed", std::int64_t(p.seed));
+  f.attr("/", "threads", std::int64_t(p.threads));
+  f.attr("/", "wall_time_seconds", p.wall_time_seconds);
+}
+
+Provenance read_provenance(const h5::File& f) {
+  Provenance p;
+  p.program_version = f.attr_string("/", "program_version");
+  p.created_utc = f.attr_string("/", "created_utc");
+  p.command_line = f.attr_string("/", "command_line");
+  p.seed = std::uint64_t(f.attr_int("/", "seed"));
+  p.threads = int(f.attr_int("/", "threads"));
+  p.wall_time_seconds = f.attr_double("/", "wall_time_seconds");
+  return p;
+}
+
+void check_format(const h5::File& f, const char* expected) {
+  if (!f.has_attr("/", "format") || f.attr_string("/", "format") != expected)
+    throw std::runtime_error(f.path() + ": not a " + std::string(expected) + " file (root attribute format)");
+  const std::int64_t v = f.attr_int("/", "format_version");
+  if (v != format_version)
+    throw std::runtime_error(f.path() + ": format_version " + std::to_string(v) + " is not supported (expected " +
+                             std::to_string(format_version) + ")");
+}
+
+const char* trigger_name(DropTrigger t) {
+  switch (t) {
+    case DropTrigger::mean_kinetic_energy: return "mean_kinetic_energy";
+    case DropTrigger::max_kinetic_energy: return "max_kinetic_energy";
+    case DropTrigger::last_particle_at_rest: return "last_particle_at_rest";
+  }
+  return "?";
+}
+const char* phase_name(FillPhase p) {
+  switch (p) {
+    case FillPhase::dropping: return "dropping";
+    case FillPhase::relaxing: return "relaxing";
+    case FillPhase::done: return "done";
+  }
+  return "?";
+}
+
+// The particle arrays, in the order of Particles.
+struct Column {
+  const char* name;
+  std::vector<double> Particles::*member;
+};
+const Column particle_columns[] = {
+    {"x", &Particles::x},       {"y", &Particles::y},       {"angle", &Particles::angle},
+    {"vx", &Particles::vx},     {"vy", &Particles::vy},     {"omega", &Particles::omega},
+    {"a", &Particles::a},       {"b", &Particles::b},       {"mass", &Particles::mass},
+    {"inertia", &Particles::inertia}, {"fx", &Particles::fx}, {"fy", &Particles::fy},
+    {"torque", &Particles::torque}};
+
+// Fill options and material as attributes: (name, member) tables keep writer and reader in step.
+struct DoubleField {
+  const char* name;
+  double SiloFillOptions::*member;
+};
+const DoubleField fill_doubles[] = {
+    {"half_width", &SiloFillOptions::half_width},
+    {"aspect", &SiloFillOptions::aspect},
+    {"ab_product", &SiloFillOptions::ab_product},
+    {"release_gap", &SiloFillOptions::release_gap},
+    {"release_jitter", &SiloFillOptions::release_jitter},
+    {"release_speed", &SiloFillOptions::release_speed},
+    {"release_spin", &SiloFillOptions::release_spin},
+    {"ke_per_particle", &SiloFillOptions::ke_per_particle},
+    {"ke_max", &SiloFillOptions::ke_max},
+    {"check_interval", &SiloFillOptions::check_interval},
+    {"min_drop_interval", &SiloFillOptions::min_drop_interval},
+    {"max_drop_interval", &SiloFillOptions::max_drop_interval},
+    {"fill_time_step", &SiloFillOptions::fill_time_step},
+    {"relax_time_step", &SiloFillOptions::relax_time_step},
+    {"relax_ke_per_particle", &SiloFillOptions::relax_ke_per_particle},
+    {"relax_ke_max", &SiloFillOptions::relax_ke_max},
+    {"relax_min_time", &SiloFillOptions::relax_min_time},
+    {"relax_max_time", &SiloFillOptions::relax_max_time}};
+struct MaterialField {
+  const char* name;
+  double Material::*member;
+};
+const MaterialField material_fields[] = {{"normal_stiffness", &Material::normal_stiffness},
+                                         {"normal_damping", &Material::normal_damping},
+                                         {"tangential_ratio", &Material::tangential_ratio},
+                                         {"friction", &Material::friction},
+                                         {"wall_tangential_damping", &Material::wall_tangential_damping},
+                                         {"mass", &Material::mass},
+                                         {"gravity", &Material::gravity}};
+
+}  // namespace
+
+void write_filling(const std::string& path, const FillingRecord& r) {
+  atomically(path, [&](h5::File& f) {
+    f.attr("/", "format", std::string("janssen-filling"));
+    f.attr("/", "format_version", format_version);
+    write_provenance(f, r.provenance);
+    f.write_string("/scene", r.scene_text);
+
+    f.create_group("/parameters/fill");
+    for (const auto& d : fill_doubles) f.attr("/parameters/fill", d.name, r.fill.*(d.member));
+    f.attr("/parameters/fill", "particles", std::int64_t(r.fill.particles));
+    f.attr("/parameters/fill", "seed", std::int64_t(r.fill.seed));
+    f.attr("/parameters/fill", "threads", std::int64_t(r.fill.threads));
+    f.attr("/parameters/fill", "trigger", std::string(trigger_name(r.fill.trigger)));
+    f.attr("/parameters/fill", "random_orientation", std::int64_t(r.fill.random_orientation));
+    f.attr("/parameters/fill", "allow_unstable_time_step", std::int64_t(r.fill.allow_unstable_time_step));
+    f.attr("/parameters/fill", "keep_velocities_at_restart", std::int64_t(r.fill.keep_velocities_at_restart));
+    f.create_group("/parameters/material");
+    for (const auto& m : material_fields) f.attr("/parameters/material", m.name, r.material.*(m.member));
+
+    const State& s = r.state;
+    f.create_group("/state/particles");
+    f.attr("/state", "shape", std::string(s.shape == ShapeKind::disk ? "disk" : "ellipse"));
+    f.attr("/state", "time", s.time);
+    f.attr("/state", "steps", std::int64_t(s.steps));
+    f.attr("/state/particles", "count", std::int64_t(s.particles.size()));
+    for (const auto& c : particle_columns) f.write("/state/particles/" + std::string(c.name), s.particles.*(c.member));
+
+    const std::size_t nc = s.contacts.size();
+    std::vector<std::uint8_t> kind(nc);
+    std::vector<std::uint32_t> ci(nc), cj(nc);
+    std::vector<double> spring(nc), lambda(nc);
+    for (std::size_t k = 0; k < nc; ++k) {
+      kind[k] = std::uint8_t(s.contacts[k].kind);
+      ci[k] = s.contacts[k].i;
+      cj[k] = s.contacts[k].j;
+      spring[k] = s.contacts[k].tangential_displacement;
+      lambda[k] = s.contacts[k].lambda;
+    }
+    f.create_group("/state/contacts");
+    f.attr("/state/contacts", "count", std::int64_t(nc));
+    f.write("/state/contacts/kind", kind);
+    f.write("/state/contacts/i", ci);
+    f.write("/state/contacts/j", cj);
+    f.write("/state/contacts/tangential_displacement", spring);
+    f.write("/state/contacts/lambda", lambda);
+
+    const FillProgress& p = r.progress;
+    f.create_group("/progress");
+    f.attr("/progress", "phase", std::string(phase_name(p.phase)));
+    f.attr("/progress", "dropped", std::int64_t(p.dropped));
+    f.attr("/progress", "timeouts", std::int64_t(p.timeouts));
+    f.attr("/progress", "steps", std::int64_t(p.steps));
+    f.attr("/progress", "time", p.time);
+    f.attr("/progress", "last_drop_time", p.last_drop_time);
+    f.attr("/progress", "relax_start_time", p.relax_start_time);
+    f.attr("/progress", "kinetic_energy", p.kinetic_energy);
+    f.attr("/progress", "max_particle_kinetic_energy", p.max_particle_kinetic_energy);
+    f.attr("/progress", "relaxed", std::int64_t(p.relaxed));
+  });
+}
+
+FillingRecord read_filling(const std::string& path) {
+  h5::File f = h5::File::open_read(path);
+  check_format(f, "janssen-filling");
+  FillingRecord r;
+  r.provenance = read_provenance(f);
+  r.scene_text = f.read_string("/scene");
+
+  for (const auto& d : fill_doubles) r.fill.*(d.member) = f.attr_double("/parameters/fill", d.name);
+  r.fill.particles = std::uint64_t(f.attr_int("/parameters/fill", "particles"));
+  r.fill.seed = std::uint64_t(f.attr_int("/parameters/fill", "seed"));
+  r.fill.threads = int(f.attr_int("/parameters/fill", "threads"));
+  const std::string trig = f.attr_string("/parameters/fill", "trigger");
+  bool found = false;
+  for (DropTrigger t : {DropTrigger::mean_kinetic_energy, DropTrigger::max_kinetic_energy,
+                        DropTrigger::last_particle_at_rest})
+    if (trig == trigger_name(t)) r.fill.trigger = t, found = true;
+  if (!found) throw std::runtime_error(path + ": /parameters/fill@trigger = \"" + trig + "\" is not a known trigger");
+  r.fill.random_orientation = f.attr_int("/parameters/fill", "random_orientation") != 0;
+  r.fill.allow_unstable_time_step = f.attr_int("/parameters/fill", "allow_unstable_time_step") != 0;
+  r.fill.keep_velocities_at_restart = f.attr_int("/parameters/fill", "keep_velocities_at_restart") != 0;
+  for (const auto& m : material_fields) r.material.*(m.member) = f.attr_double("/parameters/material", m.name);
+
+  State& s = r.state;
+  const std::string shape = f.attr_string("/state", "shape");
+  if (shape != "disk" && shape != "ellipse")
+    throw std::runtime_error(path + ": /state@shape = \"" + shape + "\" is not disk or ellipse");
+  s.shape = shape == "disk" ? ShapeKind::disk : ShapeKind::ellipse;
+  s.time = f.attr_double("/state", "time");
+  s.steps = std::uint64_t(f.attr_int("/state", "steps"));
+  const auto n = std::size_t(f.attr_int("/state/particles", "count"));
+  for (const auto& c : particle_columns) {
+    s.particles.*(c.member) = f.read_doubles("/state/particles/" + std::string(c.name));
+    if ((s.particles.*(c.member)).size() != n)
+      throw std::runtime_error(path + ": /state/particles/" + c.name + " has " +
+                               std::to_string((s.particles.*(c.member)).size()) + " entries, expected " +
+                               std::to_string(n));
+  }
+  const auto nc = std::size_t(f.attr_int("/state/contacts", "count"));
+  const auto kind = f.read_u8("/state/contacts/kind");
+  const auto ci = f.read_u32("/state/contacts/i");
+  const auto cj = f.read_u32("/state/contacts/j");
+  const auto spring = f.read_doubles("/state/contacts/tangential_displacement");
+  const auto lambda = f.read_doubles("/state/contacts/lambda");
+  if (kind.size() != nc || ci.size() != nc || cj.size() != nc || spring.size() != nc || lambda.size() != nc)
+    throw std::runtime_error(path + ": /state/contacts datasets differ in length from count = " + std::to_string(nc));
+  s.contacts.resize(nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    if (kind[k] > 1) throw std::runtime_error(path + ": /state/contacts/kind[" + std::to_string(k) + "] is not 0 or 1");
+    s.contacts[k] = {ContactKind(kind[k]), ci[k], cj[k], spring[k], lambda[k]};
+  }
+
+  FillProgress& p = r.progress;
+  const std::string phase = f.attr_string("/progress", "phase");
+  if (phase == "dropping") p.phase = FillPhase::dropping;
+  else if (phase == "relaxing") p.phase = FillPhase::relaxing;
+  else if (phase == "done") p.phase = FillPhase::done;
+  else throw std::runtime_error(path + ": /progress@phase = \"" + phase + "\" is not dropping, relaxing or done");
+  p.dropped = std::uint64_t(f.attr_int("/progress", "dropped"));
+  p.timeouts = std::uint64_t(f.attr_int("/progress", "timeouts"));
+  p.steps = std::uint64_t(f.attr_int("/progress", "steps"));
+  p.time = f.attr_double("/progress", "time");
+  p.last_drop_time = f.attr_double("/progress", "last_drop_time");
+  p.relax_start_time = f.attr_double("/progress", "relax_start_time");
+  p.kinetic_energy = f.attr_double("/progress", "kinetic_energy");
+  p.max_particle_kinetic_energy = f.attr_double("/progress", "max_particle_kinetic_energy");
+  p.relaxed = f.attr_int("/progress", "relaxed") != 0;
+  return r;
+}
+
+void write_profiles(const std::string& path, const ProfilesRecord& r) {
+  atomically(path, [&](h5::File& f) {
+    f.attr("/", "format", std::string("janssen-profiles"));
+    f.attr("/", "format_version", format_version);
+    write_provenance(f, r.provenance);
+    f.attr("/", "source_filling", r.source_filling);
+    f.write_string("/scene", r.scene_text);
+    const Measurement& m = r.measurement;
+    f.create_group("/scalars");
+    const std::pair<const char*, double> scalars[] = {
+        {"half_width", m.half_width},
+        {"top_height", m.top_height},
+        {"total_weight", m.total_weight},
+        {"gamma", m.gamma},
+        {"packing_fraction", m.packing_fraction},
+        {"coordination_number", m.coordination_number},
+        {"coordination_with_walls", m.coordination_with_walls},
+        {"wall_shear_left", m.wall_shear_left},
+        {"wall_shear_right", m.wall_shear_right},
+        {"floor_load", m.floor_load},
+        {"balance_relative", m.balance_relative},
+        {"kinetic_energy", m.kinetic_energy}};
+    for (const auto& [name, v] : scalars) f.attr("/scalars", name, v);
+    f.attr("/scalars", "particles", std::int64_t(m.particles));
+
+    const std::size_t nw = m.wall_contacts.size();
+    std::vector<double> h(nw), d(nw), nf(nw), sf(nw);
+    std::vector<std::uint8_t> side(nw);
+    for (std::size_t k = 0; k < nw; ++k) {
+      const auto& w = m.wall_contacts[k];
+      h[k] = w.height, d[k] = w.depth, nf[k] = w.normal, sf[k] = w.shear;
+      side[k] = w.wall == Boundary::right_wall ? 1 : 0;
+    }
+    f.create_group("/wall");
+    f.write("/wall/height", h);
+    f.write("/wall/depth", d);
+    f.write("/wall/side", side);
+    f.write("/wall/normal", nf);
+    f.write("/wall/shear", sf);
+
+    const std::size_t ns = m.sections.size();
+    std::vector<double> sh(ns), sd(ns), sv(ns);
+    for (std::size_t k = 0; k < ns; ++k) sh[k] = m.sections[k].height, sd[k] = m.sections[k].depth, sv[k] = m.sections[k].sigma_v;
+    f.create_group("/sections");
+    f.write("/sections/height", sh);
+    f.write("/sections/depth", sd);
+    f.write("/sections/sigma_v", sv);
+
+    const std::size_t nl = m.slabs.size();
+    std::vector<double> lo(nl), hi(nl), mid(nl), cut(nl), lw(nl);
+    std::vector<std::int64_t> cnt(nl);
+    for (std::size_t k = 0; k < nl; ++k) {
+      const auto& s = m.slabs[k];
+      lo[k] = s.y_lo, hi[k] = s.y_hi, mid[k] = s.depth_mid, cut[k] = s.sigma_cut_mean, lw[k] = s.sigma_love_weber;
+      cnt[k] = std::int64_t(s.particles);
+    }
+    f.create_group("/love_weber");
+    f.write("/love_weber/y_lo", lo);
+    f.write("/love_weber/y_hi", hi);
+    f.write("/love_weber/depth_mid", mid);
+    f.write("/love_weber/sigma_cut_mean", cut);
+    f.write("/love_weber/sigma_love_weber", lw);
+    f.write("/love_weber/particles", cnt);
+
+    const DimensionlessProfiles& dp = r.dimensionless;
+    f.create_group("/dimensionless/wall");
+    f.create_group("/dimensionless/sections");
+    f.attr("/dimensionless", "half_width", dp.half_width);
+    f.attr("/dimensionless", "gamma", dp.gamma);
+    std::vector<double> x(dp.wall.size()), n2(dp.wall.size()), s2(dp.wall.size());
+    std::vector<std::uint8_t> side2(dp.wall.size());
+    for (std::size_t k = 0; k < dp.wall.size(); ++k)
+      x[k] = dp.wall[k].x, n2[k] = dp.wall[k].normal, s2[k] = dp.wall[k].shear, side2[k] = dp.wall[k].right ? 1 : 0;
+    f.write("/dimensionless/wall/x", x);
+    f.write("/dimensionless/wall/side", side2);
+    f.write("/dimensionless/wall/normal", n2);
+    f.write("/dimensionless/wall/shear", s2);
+    std::vector<double> sx(dp.sections.size()), S(dp.sections.size());
+    for (std::size_t k = 0; k < dp.sections.size(); ++k) sx[k] = dp.sections[k].x, S[k] = dp.sections[k].S;
+    f.write("/dimensionless/sections/x", sx);
+    f.write("/dimensionless/sections/S", S);
+  });
+}
+
+ProfilesRecord read_profiles(const std::string& path) {
+  h5::File f = h5::File::open_read(path);
+  check_format(f, "janssen-profiles");
+  ProfilesRecord r;
+  r.provenance = read_provenance(f);
+  r.source_filling = f.attr_string("/", "source_filling");
+  r.scene_text = f.read_string("/scene");
+  Measurement& m = r.measurement;
+  m.half_width = f.attr_double("/scalars", "half_width");
+  m.top_height = f.attr_double("/scalars", "top_height");
+  m.total_weight = f.attr_double("/scalars", "total_weight");
+  m.gamma = f.attr_double("/scalars", "gamma");
+  m.packing_fraction = f.attr_double("/scalars", "packing_fraction");
+  m.coordination_number = f.attr_double("/scalars", "coordination_number");
+  m.coordination_with_walls = f.attr_double("/scalars", "coordination_with_walls");
+  m.wall_shear_left = f.attr_double("/scalars", "wall_shear_left");
+  m.wall_shear_right = f.attr_double("/scalars", "wall_shear_right");
+  m.floor_load = f.attr_double("/scalars", "floor_load");
+  m.balance_relative = f.attr_double("/scalars", "balance_relative");
+  m.kinetic_energy = f.attr_double("/scalars", "kinetic_energy");
+  m.particles = std::size_t(f.attr_int("/scalars", "particles"));
+
+  auto same = [&](std::size_t a, std::size_t b, const char* group) {
+    if (a != b) throw std::runtime_error(path + ": datasets of " + group + " differ in length");
+  };
+  const auto h = f.read_doubles("/wall/height"), d = f.read_doubles("/wall/depth"), nf = f.read_doubles("/wall/normal"),
+             sf = f.read_doubles("/wall/shear");
+  const auto side = f.read_u8("/wall/side");
+  same(h.size(), d.size(), "/wall"), same(h.size(), nf.size(), "/wall"), same(h.size(), sf.size(), "/wall"),
+      same(h.size(), side.size(), "/wall");
+  for (std::size_t k = 0; k < h.size(); ++k)
+    m.wall_contacts.push_back({h[k], d[k], side[k] ? Boundary::right_wall : Boundary::left_wall, nf[k], sf[k]});
+  const auto sh = f.read_doubles("/sections/height"), sd = f.read_doubles("/sections/depth"),
+             sv = f.read_doubles("/sections/sigma_v");
+  same(sh.size(), sd.size(), "/sections"), same(sh.size(), sv.size(), "/sections");
+  for (std::size_t k = 0; k < sh.size(); ++k) m.sections.push_back({sh[k], sd[k], sv[k]});
+  const auto lo = f.read_doubles("/love_weber/y_lo"), hi = f.read_doubles("/love_weber/y_hi"),
+             mid = f.read_doubles("/love_weber/depth_mid"), cut = f.read_doubles("/love_weber/sigma_cut_mean"),
+             lw = f.read_doubles("/love_weber/sigma_love_weber");
+  const auto cnt = f.read_i64("/love_weber/particles");
+  same(lo.size(), hi.size(), "/love_weber"), same(lo.size(), mid.size(), "/love_weber"),
+      same(lo.size(), cut.size(), "/love_weber"), same(lo.size(), lw.size(), "/love_weber"),
+      same(lo.size(), cnt.size(), "/love_weber");
+  for (std::size_t k = 0; k < lo.size(); ++k)
+    m.slabs.push_back({lo[k], hi[k], mid[k], cut[k], lw[k], std::size_t(cnt[k])});
+
+  DimensionlessProfiles& dp = r.dimensionless;
+  dp.half_width = f.attr_double("/dimensionless", "half_width");
+  dp.gamma = f.attr_double("/dimensionless", "gamma");
+  const auto x = f.read_doubles("/dimensionless/wall/x"), n2 = f.read_doubles("/dimensionless/wall/normal"),
+             s2 = f.read_doubles("/dimensionless/wall/shear");
+  const auto side2 = f.read_u8("/dimensionless/wall/side");
+  same(x.size(), n2.size(), "/dimensionless/wall"), same(x.size(), s2.size(), "/dimensionless/wall"),
+      same(x.size(), side2.size(), "/dimensionless/wall");
+  for (std::size_t k = 0; k < x.size(); ++k) dp.wall.push_back({x[k], side2[k] != 0, n2[k], s2[k]});
+  const auto sx = f.read_doubles("/dimensionless/sections/x"), S = f.read_doubles("/dimensionless/sections/S");
+  same(sx.size(), S.size(), "/dimensionless/sections");
+  for (std::size_t k = 0; k < sx.size(); ++k) dp.sections.push_back({sx[k], S[k]});
+  return r;
+}
+
+}  // namespace janssen::md

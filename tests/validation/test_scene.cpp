@@ -1,0 +1,78 @@
+// Scene files: built-in scenes, defaults, and errors naming key, value and position.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "scene.hpp"
+
+using namespace janssen::cli;
+
+TEST_CASE("scene: every built-in scene parses and matches the paper's Table 1", "[md]") {
+  struct Row {
+    const char* name;
+    double e;
+    std::uint64_t n;
+    double width;
+  };
+  const Row table[] = {{"paper-e1.00", 1.00, 2601, 0.40},  {"paper-e1.04", 1.04, 2067, 0.4080},
+                       {"paper-e1.21", 1.21, 2495, 0.396}, {"paper-e2.25", 2.25, 2115, 0.420},
+                       {"paper-e3.00", 3.00, 1889, 0.4157}, {"paper-e4.00", 4.00, 1598, 0.40}};
+  for (const auto& row : table) {
+    const Scene s = load_scene(row.name);
+    CHECK(s.name == row.name);
+    CHECK(s.fill.aspect == row.e);
+    CHECK(s.fill.particles == row.n);
+    CHECK(2 * s.fill.half_width == Approx(row.width).epsilon(1e-15));
+    CHECK(s.fill.ab_product == 1e-4);
+    CHECK(s.material.normal_stiffness == 1.8e5);
+    CHECK(s.material.friction == 0.9);
+  }
+  const Scene q = load_scene("quick");
+  CHECK(q.fill.aspect == 2.25);
+  CHECK(q.fill.particles == 600);
+  CHECK(2 * q.fill.half_width == Approx(0.2).epsilon(1e-15));
+  const Scene t = load_scene("tiny");
+  CHECK(t.fill.particles < 100);
+  CHECK(builtin_scene_names().size() == 8);
+}
+
+TEST_CASE("scene: an empty scene takes every default", "[md]") {
+  const Scene s = parse_scene("", "empty.toml", "empty");
+  const janssen::md::SiloFillOptions d;
+  CHECK(s.name == "empty");
+  CHECK(s.fill.particles == d.particles);
+  CHECK(s.fill.half_width == d.half_width);
+  CHECK(s.fill.fill_time_step == d.fill_time_step);
+  CHECK(s.fill.trigger == d.trigger);
+  CHECK(s.fill.seed == 1);
+  CHECK(s.checkpoint_every == 0);
+  CHECK(s.measure.section_spacing == janssen::md::MeasureOptions{}.section_spacing);
+}
+
+TEST_CASE("scene: an unknown key is an error naming the key and its position", "[md]") {
+  CHECK_THROWS_WITH(parse_scene("[trigger]\nke_maxx = 1e-6\n", "s.toml", "s"),
+                    Catch::Contains("s.toml:2:1") && Catch::Contains("trigger.ke_maxx") && Catch::Contains("not a known key"));
+  CHECK_THROWS_WITH(parse_scene("sead = 3\n", "s.toml", "s"), Catch::Contains("key sead"));
+  CHECK_THROWS_WITH(parse_scene("[silos]\nwidth = 1\n", "s.toml", "s"), Catch::Contains("key silos"));
+}
+
+TEST_CASE("scene: out-of-range and mistyped values are errors naming key and value", "[md]") {
+  CHECK_THROWS_WITH(parse_scene("[particles]\naspect = 0.5\n", "s.toml", "s"),
+                    Catch::Contains("particles.aspect = 0.5") && Catch::Contains("out of range"));
+  CHECK_THROWS_WITH(parse_scene("[particles]\ncount = 0\n", "s.toml", "s"), Catch::Contains("particles.count = 0"));
+  CHECK_THROWS_WITH(parse_scene("[particles]\ncount = 1.5\n", "s.toml", "s"),
+                    Catch::Contains("particles.count") && Catch::Contains("not an integer"));
+  CHECK_THROWS_WITH(parse_scene("[time_step]\nfill = -1e-5\n", "s.toml", "s"), Catch::Contains("time_step.fill = -1e-05"));
+  CHECK_THROWS_WITH(parse_scene("[trigger]\nkind = \"sometimes\"\n", "s.toml", "s"),
+                    Catch::Contains("trigger.kind = \"sometimes\"") && Catch::Contains("max_kinetic_energy"));
+  CHECK_THROWS_WITH(parse_scene("[release]\nrandom_orientation = 1\n", "s.toml", "s"),
+                    Catch::Contains("release.random_orientation") && Catch::Contains("boolean"));
+  CHECK_THROWS_WITH(parse_scene("silo = 3\n", "s.toml", "s"), Catch::Contains("must be a table"));
+  // Cross-field constraint reported by the library's validate().
+  CHECK_THROWS_WITH(parse_scene("[silo]\nwidth = 0.01\n", "s.toml", "s"), Catch::Contains("half_width"));
+}
+
+TEST_CASE("scene: TOML syntax errors name the file, line and column", "[md]") {
+  CHECK_THROWS_WITH(parse_scene("seed = 1\n[silo\n", "broken.toml", "b"), Catch::Contains("broken.toml:2:"));
+  CHECK_THROWS_WITH(load_scene("no-such-scene"), Catch::Contains("no-such-scene") && Catch::Contains("quick"));
+}

@@ -1,0 +1,177 @@
+// `janssen fill --scene NAME|file.toml --out filling.h5 [--threads T] [--checkpoint-every SECONDS]
+//               [--resume] [--force]`
+// Runs the drip filling of a scene. While running, checkpoints go to <out>.checkpoint (atomic
+// write + rename) every --checkpoint-every wall seconds and on SIGINT/SIGTERM; --resume continues
+// from that checkpoint. The complete filling is written to <out> at the end and the checkpoint removed.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "janssen/md/state_io.hpp"
+#include "janssen_version.hpp"
+#include "scene.hpp"
+
+namespace janssen::cli {
+
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+std::string eta_text(double seconds) {
+  if (!(seconds >= 0) || seconds > 1e7) return "?";
+  const long s = long(seconds + 0.5);
+  return s >= 3600 ? fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60) : fmt::format("{}m{:02d}s", s / 60, s % 60);
+}
+
+struct FillArgs {
+  std::string scene, out;
+  int threads = 1;
+  double checkpoint_every = -1;  // < 0: the scene's output.checkpoint_every
+  bool resume = false, force = false;
+};
+
+void run_fill(const FillArgs& args, const std::string& command_line) {
+  namespace fs = std::filesystem;
+  const Scene scene = load_scene(args.scene);
+  const std::string checkpoint = args.out + ".checkpoint";
+  std::error_code ec;
+  if (fs::exists(args.out, ec) && !args.force)
+    throw std::runtime_error("output file " + args.out + " exists; pass --force to overwrite it");
+  if (args.threads < 1) throw std::runtime_error("--threads " + std::to_string(args.threads) + ": expected >= 1");
+  const double every = args.checkpoint_every >= 0 ? args.checkpoint_every : scene.checkpoint_every;
+
+  md::SiloFillOptions fill_opt = scene.fill;
+  fill_opt.threads = args.threads;
+  md::Provenance prov;
+  prov.program_version = std::string("janssen ") + JANSSEN_VERSION;
+  prov.seed = fill_opt.seed;
+  prov.threads = args.threads;
+  prov.command_line = command_line;
+
+  md::SiloFill fill = [&] {
+    if (!args.resume) {
+      if (fs::exists(checkpoint, ec) && !args.force)
+        throw std::runtime_error("a checkpoint " + checkpoint + " exists; pass --resume to continue it or --force to start over");
+      return md::SiloFill(fill_opt, scene.material, scene.engine);
+    }
+    if (!fs::exists(checkpoint, ec))
+      throw std::runtime_error("--resume: no checkpoint " + checkpoint + " to resume");
+    md::FillingRecord rec = md::read_filling(checkpoint);
+    if (rec.scene_text != scene.text)
+      throw std::runtime_error("--resume: the scene of " + checkpoint + " differs from --scene " + args.scene);
+    if (rec.provenance.threads != args.threads)
+      std::cerr << "janssen fill: note: the checkpoint ran with " << rec.provenance.threads << " threads, this run uses "
+                << args.threads << "; the result is deterministic per thread count only\n";
+    prov.wall_time_seconds = rec.provenance.wall_time_seconds;
+    prov.created_utc = rec.provenance.created_utc;
+    return md::SiloFill(fill_opt, scene.material, scene.engine, rec.state, rec.progress);
+  }();
+
+  const double base_wall = prov.wall_time_seconds;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto record = [&] {
+    md::FillingRecord r;
+    r.state = fill.state();
+    r.progress = fill.progress();
+    r.fill = fill_opt;
+    r.material = scene.material;
+    r.scene_text = scene.text;
+    r.provenance = prov;
+    r.provenance.wall_time_seconds = base_wall + elapsed();
+    return r;
+  };
+
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const std::uint64_t dropped0 = fill.progress().dropped;
+  double last_print = -1, last_checkpoint = 0;
+  g_signal = 0;
+  auto old_int = std::signal(SIGINT, on_signal);
+  auto old_term = std::signal(SIGTERM, on_signal);
+  bool done = false;
+  try {
+    done = fill.run([&](const md::FillProgress& p) {
+      const double now = elapsed();
+      if (tty && (now - last_print >= 0.5 || p.phase == md::FillPhase::done)) {
+        last_print = now;
+        // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2).
+        const double n = double(p.dropped), N = double(fill_opt.particles), n0 = double(dropped0);
+        const double eta = p.phase == md::FillPhase::dropping && n > n0 ? now * (N * N - n * n) / (n * n - n0 * n0) : 0;
+        const char* phase = p.phase == md::FillPhase::dropping ? "filling" : p.phase == md::FillPhase::relaxing ? "relaxing" : "done";
+        std::fprintf(stderr, "\r%-8s dropped %llu/%llu  t_sim %.3f s  KE %.3e J  max KE_i %.2e J  wall %s  left %s   ",
+                     phase, (unsigned long long)p.dropped, (unsigned long long)fill_opt.particles, p.time,
+                     p.kinetic_energy, p.max_particle_kinetic_energy, eta_text(now).c_str(),
+                     p.phase == md::FillPhase::dropping ? eta_text(eta).c_str() : "-");
+      }
+      if (g_signal != 0) return false;
+      if (every > 0 && now - last_checkpoint >= every) {
+        md::write_filling(checkpoint, record());
+        last_checkpoint = now;
+      }
+      return true;
+    });
+  } catch (...) {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+    if (tty) std::fprintf(stderr, "\n");
+    throw;
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  if (tty) std::fprintf(stderr, "\n");
+  if (!done) {
+    md::write_filling(checkpoint, record());
+    throw std::runtime_error(fmt::format("interrupted by signal {} after {} of {} drops; checkpoint written to {}; "
+                                         "continue with --resume",
+                                         int(g_signal), fill.progress().dropped, fill_opt.particles, checkpoint));
+  }
+  md::write_filling(args.out, record());
+  fs::remove(checkpoint, ec);
+  const auto& p = fill.progress();
+  if (tty || !p.relaxed)
+    std::fprintf(stderr, "janssen fill: %s: %llu particles, %.3f s simulated, %llu steps, %llu timeouts, KE %.3e J, %s, %.1f s wall\n",
+                 args.out.c_str(), (unsigned long long)p.dropped, p.time, (unsigned long long)p.steps,
+                 (unsigned long long)p.timeouts, p.kinetic_energy,
+                 p.relaxed ? "relaxed" : "NOT relaxed (relax.max_time reached)", base_wall + elapsed());
+}
+
+}  // namespace
+
+void register_fill(CLI::App& app) {
+  auto args = std::make_shared<FillArgs>();
+  CLI::App* cmd = app.add_subcommand("fill", "drip-fill a silo (DEM) and write the complete state to an HDF5 file");
+  cmd->add_option("--scene", args->scene, "built-in scene name (" + [] {
+    std::string s;
+    for (const auto& n : builtin_scene_names()) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  }() + ") or a TOML scene file")->required();
+  cmd->add_option("--out", args->out, "output filling.h5")->required();
+  cmd->add_option("--threads", args->threads, "OpenMP threads of the force loop (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--checkpoint-every", args->checkpoint_every,
+                  "wall seconds between checkpoints to <out>.checkpoint (0 = none; default: the scene's output.checkpoint_every)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--resume", args->resume, "continue from <out>.checkpoint");
+  cmd->add_flag("--force", args->force, "overwrite an existing output (and ignore an old checkpoint)");
+  cmd->callback([args] {
+    const FillArgs& a = *args;
+    std::string line = "janssen fill --scene " + a.scene + " --out " + a.out + " --threads " + std::to_string(a.threads);
+    if (a.checkpoint_every >= 0) line += " --checkpoint-every " + format_double(a.checkpoint_every);
+    if (a.resume) line += " --resume";
+    if (a.force) line += " --force";
+    run_fill(a, line);
+  });
+}
+
+}  // namespace janssen::cli

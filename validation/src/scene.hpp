@@ -1,0 +1,42 @@
+#pragma once
+// Scenes: one TOML file describes a silo filling (silo, particles, material, drip protocol, engine
+// readings, measurements, outputs). Every key has a default (documented in the built-in scenes under
+// validation/scenes/ and in docs/hdf5.md); unknown keys, wrong types and out-of-range values are
+// errors naming the key, the value and the file position.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "janssen/md/material.hpp"
+#include "janssen/md/measure.hpp"
+#include "janssen/md/options.hpp"
+#include "janssen/md/silo_fill.hpp"
+
+namespace janssen::cli {
+
+struct Scene {
+  std::string name;          // `name` key (default: the file stem or built-in name)
+  std::string description;
+  std::string text;          // the TOML source as read (stored in filling.h5)
+  md::SiloFillOptions fill;  // silo, particles, seed, release, trigger, time steps, relaxation
+  md::Material material;
+  md::Options engine;        // integrator, slip, ellipse force, skin (time step/threads set by the fill)
+  md::MeasureOptions measure;
+  bool measure_wall_contacts = true;  // [measure] wall_contacts
+  bool measure_sections = true;       // [measure] sections
+  double checkpoint_every = 0;        // [output] checkpoint_every: wall seconds between checkpoints, 0 = off
+};
+
+// Parses scene text; `source` names it in error messages (file path or "built-in scene NAME").
+// Throws std::runtime_error "SOURCE:LINE:COLUMN: key K = V ..." for every invalid entry.
+Scene parse_scene(const std::string& text, const std::string& source, const std::string& default_name);
+
+// Names of the built-in scenes (paper-e1.00 ... paper-e4.00, quick, tiny).
+std::vector<std::string> builtin_scene_names();
+// The embedded TOML text of a built-in scene; std::runtime_error listing the names if unknown.
+const std::string& builtin_scene_text(const std::string& name);
+
+// `--scene NAME|file.toml`: a built-in name, else a path to a TOML file (must exist).
+Scene load_scene(const std::string& name_or_path);
+
+}  // namespace janssen::cli
