@@ -4,3 +4,6 @@ janssen_add_catch_test(test_cmd_moments
   SOURCES test_cmd_moments.cpp
   LIBS janssen::core LABELS validation)
 add_dependencies(test_cmd_moments janssen_cli_main)
+
+# fill/measure
+janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS validation)
