@@ -1,6 +1,14 @@
 # janssen::estimation: the paper's section-4 procedure (plain arrays in, estimates out).
 add_library(janssen_estimation
   src/units.cpp
+  src/data.cpp
+  src/moving_average.cpp
+  src/gamma_mle.cpp
+  src/window_scan.cpp
+  src/janssen_fit.cpp
+  src/friction.cpp
+  src/goodness_of_fit.cpp
+  src/synthetic.cpp
 )
 add_library(janssen::estimation ALIAS janssen_estimation)
 set_target_properties(janssen_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME janssen_estimation)
