@@ -58,7 +58,7 @@ LogGammaP log_gamma_p(double a, double z) {
   r.d_shape = std::log(z) - Ep;
   r.d_z = a / z - 1 + En / z;
   r.d_shape_shape = (Ep2 - Ep * Ep) - Ep1;
-  r.d_shape_z = -(Enp - En * Ep) / z;
+  r.d_shape_z = (1 - (Enp - En * Ep)) / z;
   r.d_z_z = (-a + (Enn - En * En) - En) / (z * z);
   return r;
 }

@@ -114,8 +114,8 @@ JanssenFit fit_janssen(const CrossSections& sections, const JanssenFitOptions& o
   gsl_vector* p0 = gsl_vector_alloc(1);
   gsl_matrix* covar = gsl_matrix_alloc(1, 1);
   gsl_vector_view wv = gsl_vector_view_array(w.data(), w.size());
-  // Start: the largest S in the range (alpha is the asymptote, S(x) <= x and rises towards alpha).
-  gsl_vector_set(p0, 0, s_max);
+  // Start: 1.1 x the largest S in the range (the mean curve rises towards alpha from below).
+  gsl_vector_set(p0, 0, 1.1 * s_max);
   int info = 0;
   int status = gsl_multifit_nlinear_winit(p0, &wv.vector, &fdf, work);
   if (status == GSL_SUCCESS)

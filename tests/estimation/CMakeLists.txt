@@ -1,1 +1,10 @@
-# Tests of this area are added here.
+# janssen::estimation: one test file per step of the section-4 procedure.
+janssen_add_catch_test(test_estimation
+  SOURCES
+    test_moving_average.cpp
+    test_gamma_mle.cpp
+    test_window_scan.cpp
+    test_janssen_fit.cpp
+    test_friction.cpp
+    test_goodness_of_fit.cpp
+  LIBS janssen::estimation LABELS estimation)
