@@ -10,6 +10,7 @@
 #include <boost/math/special_functions/gamma.hpp>
 #include <boost/math/special_functions/trigamma.hpp>
 
+#include "janssen/mc/cvode.hpp"
 #include "janssen/mc/estimators.hpp"
 #include "janssen/mc/grid.hpp"
 #include "janssen/mc/jump_series.hpp"
@@ -69,6 +70,15 @@ TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for 
   GridSolver grid(p, obs, GridOptions{0.25});
   CHECK(identical(run_monte_carlo(grid, req, one), run_monte_carlo(grid, req, two)));
   CHECK(identical(run_richardson(grid, req, one), run_richardson(grid, req, two)));
+  // CVODE: one SUNDIALS workspace per thread; a path's result must not depend on which one.
+  CvodeOptions co;
+  co.cell = 0.25;
+  co.rtol = 1e-6;
+  const CvodeSolver cvode(p, obs, co);
+  RunOptions c1 = one, c2 = two;
+  c1.max_paths = c2.max_paths = 600;
+  c1.chunk_paths = c2.chunk_paths = 16;
+  CHECK(identical(run_monte_carlo(cvode, req, c1), run_monte_carlo(cvode, req, c2)));
   MlmcOptions ml;
   ml.target_rmse = 5e-3;
   ml.pilot_paths = 500;

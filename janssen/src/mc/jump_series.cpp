@@ -126,7 +126,9 @@ void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint6
   for (std::size_t j = 0; j < z.size(); ++j) {
     while (next <= z[j]) {
       S = advance(S, next - x);
-      const double jump = std::exp(-ell_ * rng.uniform()) * rng.exponential() * inv_lambda;
+      const double w = rng.uniform();  // draws sequenced: size factor exp(-ell W), then V
+      const double v = rng.exponential();
+      const double jump = std::exp(-ell_ * w) * v * inv_lambda;
       S *= std::exp(-jump);
       x = next;
       next += rng.exponential() * inv_rho;
