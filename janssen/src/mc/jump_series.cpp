@@ -122,16 +122,28 @@ void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint6
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
   const double inv_rho = 1 / rho_, inv_lambda = 1 / params_.lambda();
-  double S = 0, x = 0, next = rng.exponential() * inv_rho;
+  // Jumps are made in batches: first the uniforms (spacing, W, V per jump), then the
+  // independent logs and exps (pipelined), then S is advanced through them in depth order.
+  constexpr int kBatch = 16;
+  double u[3 * kBatch], pos[kBatch], keep[kBatch];  // keep = exp(-J)
+  double last = 0;                                   // depth of the last jump made
+  int i = kBatch;
+  auto refill = [&]() {
+    for (int k = 0; k < 3 * kBatch; ++k) u[k] = rng.uniform();
+    for (int b = 0; b < kBatch; ++b) {
+      last -= std::log(u[3 * b]) * inv_rho;  // exponential spacing
+      pos[b] = last;
+      keep[b] = std::exp(std::exp(-ell_ * u[3 * b + 1]) * std::log(u[3 * b + 2]) * inv_lambda);
+    }
+    i = 0;
+  };
+  refill();
+  double S = 0, x = 0;
   for (std::size_t j = 0; j < z.size(); ++j) {
-    while (next <= z[j]) {
-      S = advance(S, next - x);
-      const double w = rng.uniform();  // draws sequenced: size factor exp(-ell W), then V
-      const double v = rng.exponential();
-      const double jump = std::exp(-ell_ * w) * v * inv_lambda;
-      S *= std::exp(-jump);
-      x = next;
-      next += rng.exponential() * inv_rho;
+    while (pos[i] <= z[j]) {
+      S = advance(S, pos[i] - x) * keep[i];
+      x = pos[i];
+      if (++i == kBatch) refill();
     }
     S = advance(S, z[j] - x);
     x = z[j];
