@@ -3,13 +3,14 @@
 // replications (seeds 1..R) against the closed forms; time = median wall time of a replication
 // (and its process CPU time). Also: CVODE cost per cell next to the exact update's, the 2-thread
 // speed-up, and the wall time for the jump series to reach a relative SE of 1e-3 on Var S(10).
-// Usage: mc_runtime_error_benchmark [out.csv]   (default bench/mc_runtime_error.csv)
+// Usage: mc_runtime_error_benchmark [out.csv]   (default: mc_runtime_error.csv beside the executable)
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -62,7 +63,9 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string out = argc > 1 ? argv[1] : "bench/mc_runtime_error.csv";
+  // Default: beside the executable (build/bench/), whatever the working directory.
+  const std::string out = argc > 1 ? std::string(argv[1])
+                                   : (std::filesystem::path(argv[0]).parent_path() / "mc_runtime_error.csv").string();
   const NoiseParameters p = NoiseParameters::from_kappa_intensity(0.2970, 0.04516);
   mc::MomentRequest req;
   req.depths = {5, 10};
@@ -75,6 +78,10 @@ int main(int argc, char** argv) {
   };
 
   std::ofstream csv(out);
+  if (!csv) {
+    std::fprintf(stderr, "mc_runtime_error_benchmark: cannot open %s for writing\n", out.c_str());
+    return 1;
+  }
   csv << "solver,setting,threads,paths,wall_s,cpu_s,quantity,exact,estimate,se,rmse,replications\n";
   std::printf("mc_runtime_error_benchmark: paper point kappa 0.2970, I 0.04516 (lambda %.6g); load average at start: %s\n",
               p.lambda(), loadavg().c_str());
