@@ -7,8 +7,10 @@ Usage:
                                 their input columns; their printed values are the correctly
                                 rounded doubles of the exact values (printed with 21 digits),
                                 and every one must equal float() of the value computed here
-  gen_reference.py --write      additionally (re)write ref_random.csv (2400 points) and
-                                ref_random_moments.csv (600 points x n = 1..8), seed 20260913
+  gen_reference.py --write      additionally (re)write ref_random.csv (2400 points),
+                                ref_random_moments.csv (600 points x n = 1..8) and
+                                ref_branches.csv (1200 points with P1 x or P1 h in [1, 3], where
+                                the C++ evaluation switches branch), seed 20260913
 
 Method (independent of the double-precision C++ code):
 * every value is evaluated with mpmath at 60 and at 120 significant digits and the two must
@@ -247,12 +249,37 @@ def write_random(n_points, n_moment_points, seed):
     print(f"ref_random.csv: {n_points} points; ref_random_moments.csv: {n_moment_points} x 8 moments")
 
 
+def write_branches(n_points, seed):
+    """Points concentrated where the C++ code switches evaluation branch (P1 x = 2, P1 h = 2)."""
+    rng = random.Random(seed + 1)
+    cols = ["lambda", "kappa", "x", "dx", "h", "mean", "var", "cov", "ma_mean", "ma_var"]
+    written = 0
+    with open(os.path.join(HERE, "ref_branches.csv"), "w", newline="") as f:
+        f.write(",".join(cols) + "\n")
+        while written < n_points:
+            lam = log_uniform(rng, 1e-3, 1e7)
+            kap = log_uniform(rng, 0.05, 5)
+            with mp.workdps(30):
+                p1 = float(Rates(lam, kap).P1)
+            mode = written % 3  # x at the switch, h at the switch, both
+            x = rng.uniform(1, 3) / p1 if mode != 1 else log_uniform(rng, 1e-6, 1e3)
+            h = rng.uniform(1, 3) / p1 if mode != 0 else log_uniform(rng, 1e-6, 1e2)
+            if not (1e-6 <= x <= 1e3 and 1e-6 <= h <= 1e2):
+                continue
+            dx = log_uniform(rng, 1e-6, 1e2)
+            v = checked_point(lam, kap, x, dx, h)
+            f.write(",".join([inp(lam), inp(kap), inp(x), inp(dx), inp(h)] + [fmt(v[k]) for k in cols[5:]]) + "\n")
+            written += 1
+    print(f"ref_branches.csv: {n_points} points at the branch switches")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--check", action="store_true", help="recompute the three shipped tables")
     ap.add_argument("--write", action="store_true", help="also write the random tables")
     ap.add_argument("--points", type=int, default=2400)
     ap.add_argument("--moment-points", type=int, default=600)
+    ap.add_argument("--branch-points", type=int, default=1200)
     ap.add_argument("--seed", type=int, default=20260913)
     args = ap.parse_args()
     if not (args.check or args.write):
@@ -266,6 +293,7 @@ def main():
                 lambda lam, kap, x, n: {"moment": checked_moment(lam, kap, x, int(n))}, ["moment"])
     if args.write:
         write_random(args.points, args.moment_points, args.seed)
+        write_branches(args.branch_points, args.seed)
 
 
 if __name__ == "__main__":

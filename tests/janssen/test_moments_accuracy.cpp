@@ -114,6 +114,11 @@ TEST_CASE("moments: 2400 log-uniform random points over the whole domain, lambda
   check_points("ref_random.csv");
 }
 
+TEST_CASE("moments: 1200 points where the evaluation switches branch (P1 x or P1 h in [1, 3]) meet the bounds",
+          "[janssen]") {
+  check_points("ref_branches.csv");
+}
+
 TEST_CASE("moments: raw moments at 600 log-uniform random points meet the bound for n = 1..8", "[janssen]") {
   check_raw_moments("ref_random_moments.csv");
 }

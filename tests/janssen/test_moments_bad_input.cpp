@@ -86,6 +86,9 @@ TEST_CASE("moments: every public function rejects NaN, infinities, zero and nega
     for (double b : {kNan, kInf, -kInf, -1.0, -2.0}) {
       calls.push_back({"janssen::covariance_lag", "dx", value_text(b), [&r, b] { janssen::covariance_lag(r, 1.0, b); }});
     }
+    for (double b : {kNan, kInf, -kInf, -1.0}) {
+      calls.push_back({"janssen::NoiseParameters::laplace_exponent", "q", value_text(b), [&r, b] { r.laplace_exponent(b); }});
+    }
     for (int n : {0, -1, 9, 100}) {
       const std::string v = janssen::check::format_value(n);
       calls.push_back({"janssen::raw_moment", "n", v, [&r, n] { janssen::raw_moment(r, 1.0, n); }});
