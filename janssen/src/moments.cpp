@@ -82,12 +82,30 @@ double variance_chain(const NoiseParameters& p, double x) {
   return std::exp(-2 * p.P1() * x) * y[3];
 }
 
-// V(x) = (D / P1^2) [psi(P2, x) - 2 e^{-P1 x} psi(P21, x) + e^{-P2 x} psi(D, x)] (eq 11).
-double variance_dform(const NoiseParameters& p, double x) {
-  const double P1 = p.P1(), P2 = p.P2(), D = p.D();
-  const double bracket = psi(P2, x) - 2 * std::exp(-P1 * x) * psi(p.P21(), x) + std::exp(-P2 * x) * psi(D, x);
-  return D / (P1 * P1) * std::max(bracket, 0.0);
-}
+// The pieces of the D-form at depth x, each from one exp/expm1:
+// e1 = e^{-P1 x}, e21 = e^{-P21 x}, e^{-P2 x} = e1 e21, psi(P2, x), psi(P21, x), psi(D, x).
+struct DFormPieces {
+  double e1, e21, psi2, psi21, psid;
+  DFormPieces(const NoiseParameters& p, double x) {
+    e1 = std::exp(-p.P1() * x);
+    const double m21 = std::expm1(-p.P21() * x);
+    e21 = 1 + m21;
+    psi21 = -m21 / p.P21();
+    psi2 = psi(p.P2(), x);
+    psid = psi(p.D(), x);
+  }
+  // V(x) = (D / P1^2) [psi(P2, x) - 2 e^{-P1 x} psi(P21, x) + e^{-P2 x} psi(D, x)] (eq 11).
+  double variance(const NoiseParameters& p) const {
+    const double bracket = psi2 - 2 * e1 * psi21 + e1 * e21 * psid;
+    return p.D() / (p.P1() * p.P1()) * std::max(bracket, 0.0);
+  }
+  // V'(x) = (2 D / P1) e^{-P1 x} [psi(P21, x) - e^{-P21 x} psi(D, x)].
+  double variance_derivative(const NoiseParameters& p) const {
+    return 2 * p.D() / p.P1() * e1 * std::max(psi21 - e21 * psid, 0.0);
+  }
+};
+
+double variance_dform(const NoiseParameters& p, double x) { return DFormPieces(p, x).variance(p); }
 
 double variance_unchecked(const NoiseParameters& p, double x) {
   if (p.deterministic()) return 0.0;
@@ -124,14 +142,11 @@ WindowState window_state(const NoiseParameters& p, double x) {
     const double scale = std::exp(-2 * P1 * x);
     for (int j = 0; j < 4; ++j) w.s[j] = scale * y[j];
   } else {
-    const double e1 = std::exp(-P1 * x);
-    w.s[0] = e1 * e1;
-    w.s[1] = e1 * psi(P1, x);
-    // V'(x) = (2 D / P1) e^{-P1 x} [psi(P21, x) - e^{-P21 x} psi(D, x)]
-    const double P21 = p.P21(), D = p.D();
-    const double bracket = psi(P21, x) - std::exp(-P21 * x) * psi(D, x);
-    w.s[2] = 2 * D / P1 * e1 * std::max(bracket, 0.0);
-    w.s[3] = variance_dform(p, x);
+    const DFormPieces d(p, x);
+    w.s[0] = d.e1 * d.e1;
+    w.s[1] = d.e1 * -std::expm1(-P1 * x) / P1;
+    w.s[2] = d.variance_derivative(p);
+    w.s[3] = d.variance(p);
   }
   return w;
 }

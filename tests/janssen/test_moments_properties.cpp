@@ -158,3 +158,16 @@ TEST_CASE("moments: lambda -> infinity joins the deterministic branch continuous
     CHECK(janssen::mean_inf(det) == 1 / kappa);
   }
 }
+
+TEST_CASE("moments: E[G S](x) = P1 E S(x) = 1 - exp(-P1 x) and classical Janssen is the lambda = inf mean", "[janssen]") {
+  for (const auto& p : parameter_grid(true))
+    for (double x : log_grid(1e-6, 1e3, 40)) {
+      // Both sides are accurate to about 2 eps: a 6 eps tolerance.
+      CHECK(janssen::mean_gs(p, x) == Approx(p.P1() * janssen::mean(p, x)).epsilon(6 * kEps));
+      CHECK(janssen::mean_gs(p, x) <= 1);
+    }
+  for (double kappa : log_grid(0.05, 5, 5))
+    for (double x : log_grid(1e-6, 1e3, 20))
+      CHECK(janssen::janssen_classical(kappa, x) == janssen::mean(NoiseParameters::from_kappa_lambda(kappa, kInf), x));
+  CHECK(janssen::janssen_classical(0.3, 0.0) == 0);
+}
