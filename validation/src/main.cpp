@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("janssen ") + JANSSEN_VERSION);
   app.require_subcommand(1);
   janssen::cli::add_moments_command(app);
+  janssen::cli::register_fill(app);
+  janssen::cli::register_measure(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
