@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "janssen/moments.hpp"
 
@@ -31,8 +32,17 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// One directory per process: ctest runs the test cases of this file as parallel processes.
 fs::path work_dir() {
-  const fs::path d = fs::path(JANSSEN_BINARY_DIR) / "tests" / "cmd_moments_work";
+  const fs::path d = fs::path(JANSSEN_BINARY_DIR) / "tests" / ("cmd_moments_work." + std::to_string(::getpid()));
+  // Removed when the process exits.
+  static const struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{d};
   fs::create_directories(d);
   return d;
 }
