@@ -37,6 +37,7 @@ inline double psi(double c, double x) { return c > 0 ? -std::expm1(-c * x) / c :
 // rate error of half an ulp is not amplified by a large t.
 inline double exp_neg(double hi, double lo, double t) {
   const double p = hi * t;
+  if (p > 800) return 0.0;  // e^{-800} underflows; also keeps fma(hi, t, -inf) out
   const double e = std::fma(hi, t, -p) + lo * t;
   const double r = std::exp(-p);
   return r - r * e;
@@ -276,7 +277,10 @@ double correlation(const NoiseParameters& p, double x, double y) {
   if (p.deterministic()) return 0.0;
   if (x == y) return 1.0;
   const double lo = std::min(x, y), hi = std::max(x, y);
-  return exp_neg(p.P1(), p.P1_lo(), hi - lo) * std::sqrt(variance_unchecked(p, lo) / variance_unchecked(p, hi));
+  const double vlo = variance_unchecked(p, lo), vhi = variance_unchecked(p, hi);
+  // Both variances underflow only for x, y below about 1e-100, where V = D x^3 / 3 (1 + O(P1 x)).
+  const double ratio = vhi > 0 ? vlo / vhi : (lo / hi) * (lo / hi) * (lo / hi);
+  return exp_neg(p.P1(), p.P1_lo(), hi - lo) * std::sqrt(ratio);
 }
 
 double window_mean(const NoiseParameters& p, double x, double h) {
@@ -297,7 +301,7 @@ double window_variance(const NoiseParameters& p, double x, double h) {
     // [V(x + h) + (1 - 2 e^{-P1 h}) V(x)] / h^2, both terms >= 0 here.
     const double vx = variance_unchecked(p, x);
     const double vxh = variance_unchecked(p, x + h);
-    return (vxh + (1 - 2 * std::exp(-P1 * h)) * vx) / (h * h);
+    return (vxh + (1 - 2 * std::exp(-P1 * h)) * vx) / h / h;
   }
   // [V(x + h) - V(x) + 2 (1 - e^{-P1 h}) V(x)] / h^2 with the increment from the window chain:
   // V(x + h) - V(x) = [exp(h A) (s0, s1, s2, 0)]_3, a sum of nonnegative terms.
@@ -308,7 +312,9 @@ double window_variance(const NoiseParameters& p, double x, double h) {
   double y[4];
   chain_taylor(4, b, k, h, v, y);
   const double dv = std::exp(-2 * P1 * h) * y[3];
-  return (dv + 2 * one_minus_e * w.s[3]) / (h * h);
+  // Divided by h twice (not by h^2, which underflows for h < 1e-154): dv / h and
+  // (1 - e^{-P1 h}) / h are O(1).
+  return (dv / h + 2 * (one_minus_e / h) * w.s[3]) / h;
 }
 
 double mean_gs(const NoiseParameters& p, double x) {
@@ -337,7 +343,7 @@ double cv2_inf(const NoiseParameters& p) {
 double window_variance_inf(const NoiseParameters& p, double h) {
   check::positive("janssen::window_variance_inf", "h", h);
   if (p.deterministic()) return 0.0;
-  return 2 / (h * h) * -std::expm1(-p.P1() * h) * variance_inf(p);
+  return 2 * (-std::expm1(-p.P1() * h) / h) * variance_inf(p) / h;
 }
 
 double raw_moment_inf(const NoiseParameters& p, int n) {

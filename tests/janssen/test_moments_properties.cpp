@@ -171,3 +171,27 @@ TEST_CASE("moments: E[G S](x) = P1 E S(x) = 1 - exp(-P1 x) and classical Janssen
       CHECK(janssen::janssen_classical(kappa, x) == janssen::mean(NoiseParameters::from_kappa_lambda(kappa, kInf), x));
   CHECK(janssen::janssen_classical(0.3, 0.0) == 0);
 }
+
+TEST_CASE("moments: finite arguments far outside the tested domain give finite, nonnegative values", "[janssen]") {
+  for (const auto& p : parameter_grid(true))
+    for (double x : {1e-300, 1e-30, 1e6, 1e300})
+      for (double h : {1e-300, 1e-30, 1e6, 1e300}) {
+        INFO("lambda = " << p.lambda() << " kappa = " << p.kappa() << " x = " << x << " h = " << h);
+        const double values[] = {janssen::mean(p, x),
+                                 janssen::variance(p, x),
+                                 janssen::covariance(p, x, h),
+                                 janssen::covariance_lag(p, x, h),
+                                 janssen::correlation(p, x, h),
+                                 janssen::correlation(p, x, 2 * x),
+                                 janssen::window_mean(p, x, h),
+                                 janssen::window_variance(p, x, h),
+                                 janssen::mean_gs(p, x),
+                                 janssen::raw_moment(p, x, 4),
+                                 janssen::window_variance_inf(p, h)};
+        for (double v : values) {
+          CHECK(v >= 0);  // false for NaN
+          // Var M_h ~ (V' + 2 P1 V) / h may exceed the double range only for h = 1e-300.
+          if (h > 1e-100) CHECK(std::isfinite(v));
+        }
+      }
+}
