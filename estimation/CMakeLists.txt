@@ -9,6 +9,8 @@ add_library(janssen_estimation
   src/friction.cpp
   src/goodness_of_fit.cpp
   src/synthetic.cpp
+  src/predictions.cpp
+  src/procedure.cpp
 )
 add_library(janssen::estimation ALIAS janssen_estimation)
 set_target_properties(janssen_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME janssen_estimation)
