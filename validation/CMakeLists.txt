@@ -13,6 +13,9 @@ target_sources(janssen_cli PRIVATE
 )
 # `janssen estimate`
 target_sources(janssen_cli PRIVATE
+  src/cmd_estimate.cpp
+  src/estimate_csv.cpp
+  src/estimate_json.cpp
 )
 # `janssen fill`, `janssen measure`
 target_sources(janssen_cli PRIVATE

@@ -6,5 +6,6 @@
 
 namespace janssen::cli {
 
+void register_estimate(CLI::App& app);  // cmd_estimate.cpp
 
 }  // namespace janssen::cli

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"janssen: stochastic Janssen silo-pressure model, DEM silo filling and estimation"};
   app.set_version_flag("--version", std::string("janssen ") + JANSSEN_VERSION);
   app.require_subcommand(1);
+  janssen::cli::register_estimate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

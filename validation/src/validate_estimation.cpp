@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iomanip>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of replicate 0; replicate r uses seed + r");
   app.add_option("--tolerance", tolerance, "allowed |coverage - 0.95| (default 0.03; --quick: 0.08)");
+  std::string export_dir;
+  app.add_option("--export-csv", export_dir,
+                 "write replicate 0 as <dir>/wall.csv and <dir>/section.csv (the `janssen estimate` inputs) and exit");
   CLI11_PARSE(app, argc, argv);
   if (quick && app.count("--replicates") == 0) replicates = 100;
   if (tolerance < 0) tolerance = quick ? 0.08 : 0.03;
@@ -40,6 +45,25 @@ int main(int argc, char** argv) {
   const janssen::NoiseParameters p = janssen::NoiseParameters::from_paper(truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I);
   const char* names[8] = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda"};
   const double true_value[8] = {truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, 1 / p.P1(), p.kappa(), p.intensity(), p.lambda()};
+  if (!export_dir.empty()) {
+    SyntheticSiloOptions o = truth;
+    o.seed = seed;
+    const SyntheticSilo silo = synthetic_silo(o);
+    std::ofstream wall(export_dir + "/wall.csv"), sec(export_dir + "/section.csv");
+    wall << "x,side,normal,shear\n" << std::setprecision(17);
+    for (std::size_t i = 0; i < silo.wall.size(); ++i)
+      wall << silo.wall.x[i] << "," << (silo.wall.side[i] == Side::left ? "left" : "right") << ","
+           << silo.wall.normal[i] << "," << silo.wall.shear[i] << "\n";
+    sec << "x,S\n" << std::setprecision(17);
+    for (std::size_t j = 0; j < silo.sections.size(); ++j) sec << silo.sections.x[j] << "," << silo.sections.S[j] << "\n";
+    if (!wall || !sec) {
+      std::fprintf(stderr, "validate_estimation: cannot write %s/wall.csv or section.csv\n", export_dir.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/wall.csv (%zu contacts) and %s/section.csv (%zu sections), seed %llu\n", export_dir.c_str(),
+                silo.wall.size(), export_dir.c_str(), silo.sections.size(), static_cast<unsigned long long>(seed));
+    return 0;
+  }
   Options options;
   options.gof_h = {};  // goodness of fit is not part of this validation
   options.prediction_points = 2;

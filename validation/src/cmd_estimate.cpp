@@ -1,0 +1,85 @@
+// `janssen estimate`: the section-4 procedure on wall-contact and cross-section CSV files.
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "estimate_csv.hpp"
+#include "estimate_json.hpp"
+#include "janssen/estimation/procedure.hpp"
+
+namespace janssen::cli {
+namespace {
+
+struct EstimateArgs {
+  std::string wall_csv, section_csv, h_grid = "0.1:1.0:0.1", plateau = "0.3,0.7", json;
+  bool force = false;
+  double bottom_layer = 2.0;
+  int jackknife_blocks = 20;
+  int bootstrap_samples = 199;
+  std::uint64_t seed = 20260613;
+  std::string mu_I_method = "mle";
+  std::string weighting = "uniform";
+};
+
+void run_estimate(const EstimateArgs& a) {
+  janssen::estimation::Options o;
+  o.scan.h_grid = parse_h_grid(a.h_grid, "--h-grid");
+  const auto plateau = parse_pair(a.plateau, "--plateau");
+  o.scan.plateau_lo = plateau[0];
+  o.scan.plateau_hi = plateau[1];
+  o.scan.jackknife_blocks = a.jackknife_blocks;
+  o.scan.friction_ratio = a.mu_I_method == "sd" ? janssen::estimation::FrictionRatioMethod::sd_ratio
+                                                : janssen::estimation::FrictionRatioMethod::gamma_intensities;
+  o.fit.bottom_layer = a.bottom_layer;
+  o.weighting = a.weighting == "model-variance" ? janssen::estimation::JanssenWeighting::inverse_model_variance
+                                                : janssen::estimation::JanssenWeighting::uniform;
+  o.gof.bootstrap_samples = a.bootstrap_samples;
+  o.gof.seed = a.seed;
+  o.validate();
+  // Read both files completely before computing or writing anything.
+  const auto wall = read_wall_csv(a.wall_csv);
+  const auto sections = read_section_csv(a.section_csv);
+  const auto summary = janssen::estimation::estimate(wall, sections, o);
+  std::cout << "janssen estimate: " << wall.size() << " wall contacts (" << a.wall_csv << "), " << sections.size()
+            << " cross-sections (" << a.section_csv << ")\n"
+            << summary.full_report();
+  if (summary.termination == janssen::estimation::Termination::failure)
+    throw std::runtime_error("estimation failed, no output written:\n" + summary.message);
+  if (summary.termination == janssen::estimation::Termination::partial)
+    std::cerr << "janssen estimate: warning: some stages failed (see message above)\n";
+  if (!a.json.empty()) {
+    write_file_atomically(a.json, a.force, [&](std::ostream& out) { write_summary_json(out, summary); });
+    std::cout << "wrote " << a.json << "\n";
+  }
+}
+
+}  // namespace
+
+void register_estimate(CLI::App& app) {
+  auto args = std::make_shared<EstimateArgs>();
+  CLI::App* cmd = app.add_subcommand("estimate", "estimate kappa_K, I_K, mu_m, mu_I, alpha from wall forces and S(x) (paper section 4)");
+  cmd->add_option("--wall-csv", args->wall_csv, "wall contacts: header x,side,normal,shear")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--section-csv", args->section_csv, "cross-sections: header x,S")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--h-grid", args->h_grid, "window lengths, start:stop:step or a comma list")->capture_default_str();
+  cmd->add_option("--plateau", args->plateau, "plateau range lo,hi of h")->capture_default_str();
+  cmd->add_option("--json", args->json, "write the summary as JSON to this file");
+  cmd->add_flag("--force", args->force, "overwrite an existing JSON file");
+  cmd->add_option("--bottom-layer", args->bottom_layer, "depth excluded above the deepest section in the Janssen fit")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--jackknife-blocks", args->jackknife_blocks, "depth blocks of the plateau jackknife")->capture_default_str();
+  cmd->add_option("--bootstrap-samples", args->bootstrap_samples, "parametric bootstrap samples of the goodness-of-fit p-values")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the goodness-of-fit bootstrap")->capture_default_str();
+  cmd->add_option("--mu-I-method", args->mu_I_method, "mle: sqrt(I_G/I_K) from gamma fits; sd: sd(G)/sd(K) as in the paper")
+      ->capture_default_str()->check(CLI::IsMember({"mle", "sd"}));
+  cmd->add_option("--weighting", args->weighting, "Janssen fit weights: uniform or model-variance")
+      ->capture_default_str()->check(CLI::IsMember({"uniform", "model-variance"}));
+  cmd->callback([args] { run_estimate(*args); });
+}
+
+}  // namespace janssen::cli

@@ -1,0 +1,16 @@
+#pragma once
+// JSON form of janssen::estimation::Summary, used by `janssen estimate --json` and the pipeline.
+// Top-level keys: termination, message; kappa_K, I_K, mu_m, mu_I, alpha, kappa, intensity, lambda,
+// each with <name>_se and <name>_interval ([lower, upper], 95%); mu_m_deterministic;
+// covariance (theta = kappa_K, I_K, mu_I, alpha); window_scan (one object per h); plateau;
+// janssen_fit; goodness_of_fit (one object per h); predictions. A value that could not be
+// estimated is null (never NaN); numbers carry 17 significant digits.
+#include <ostream>
+
+#include "janssen/estimation/procedure.hpp"
+
+namespace janssen::cli {
+
+void write_summary_json(std::ostream& out, const janssen::estimation::Summary& summary);
+
+}  // namespace janssen::cli
