@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <functional>
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include "janssen/check.hpp"
 #include "janssen/estimation/friction.hpp"
 #include "janssen/moments.hpp"
@@ -36,7 +38,8 @@ namespace {
 
 constexpr double kZ = 1.959963984540054;  // normal 97.5% quantile
 
-Estimate log_interval(double v, double se) { return {v, se, v * std::exp(-kZ * se / v), v * std::exp(kZ * se / v)}; }
+// value x exp(-/+ q se / value): the interval of log(value) +- q se_log mapped back.
+Estimate log_interval(double v, double se, double q = kZ) { return {v, se, v * std::exp(-q * se / v), v * std::exp(q * se / v)}; }
 
 void note(Summary& s, const std::string& stage, const std::exception& e) {
   if (!s.message.empty()) s.message += "\n";
@@ -110,10 +113,12 @@ Summary estimate(const WallContacts& wall, const CrossSections& sections, const 
           for (int j = 0; j < 4; ++j) v += grad[q][i] * s.covariance[i][j] * grad[q][j];
         se[q] = std::sqrt(std::max(v, 0.0));
       }
-      s.mu_m = log_interval(f0[0], se[0]);
-      s.kappa = log_interval(f0[1], se[1]);
-      s.intensity = log_interval(f0[2], se[2]);
-      s.lambda = log_interval(f0[3], se[3]);
+      // Derived quantities depend on the jackknife covariance (B - 1 degrees of freedom): t quantile.
+      const double t = boost::math::quantile(boost::math::students_t(s.plateau.blocks - 1), 0.975);
+      s.mu_m = log_interval(f0[0], se[0], t);
+      s.kappa = log_interval(f0[1], se[1], t);
+      s.intensity = log_interval(f0[2], se[2], t);
+      s.lambda = log_interval(f0[3], se[3], t);
       s.mu_m_deterministic = 1 / (s.fit.alpha * kK);
       s.have_parameters = true;
       std::vector<double> xs;

@@ -10,8 +10,11 @@
 //     these by the delta method (central differences) from the covariance of
 //     theta = (kappa_K, I_K, mu_I, alpha): the plateau's jackknife block for the first three, the
 //     model-based variance for alpha, and zero between the two groups (they come from the wall forces
-//     and from S respectively). Intervals: value x exp(-/+ 1.96 se / value) for mu_m, kappa, I,
-//     lambda (positive, skewed), value -/+ 1.96 se for alpha, the plateau's t intervals for the rest;
+//     and from S respectively). Intervals on the log scale (all are positive with right-skewed
+//     sampling laws): alpha x exp(-/+ 1.96 se / alpha); for mu_m, kappa, I, lambda the same with the
+//     Student-t quantile at B - 1 degrees of freedom (they depend on the jackknife covariance; with
+//     the normal quantile mu_m's intervals covered 92.6% in the validation, see docs/estimation.md);
+//     the plateau's t intervals for kappa_K, I_K, mu_I;
 //  6. goodness of fit of K_h at options.gof_h (goodness_of_fit.hpp);
 //  7. predictions on a depth grid (predictions.hpp).
 // Invalid data or options throw std::invalid_argument before anything is computed. A numerical
