@@ -7,4 +7,6 @@ janssen_add_catch_test(test_estimation
     test_janssen_fit.cpp
     test_friction.cpp
     test_goodness_of_fit.cpp
+    test_predictions.cpp
+    test_procedure.cpp
   LIBS janssen::estimation LABELS estimation)
