@@ -18,8 +18,10 @@ TEST_CASE("solve_mu_m: inverts alpha_of to 1e-14 relative, including the paper's
     const double alpha = alpha_of(r[0], r[1], r[2], r[3]);
     CHECK(std::abs(solve_mu_m(alpha, r[0], r[1], r[3]) - r[2]) < 1e-14 * r[2]);
   }
-  // MATH.md: alpha = 3.617 at e = 1.21 (kappa = 0.2970, I = 0.04516).
-  CHECK(alpha_of(0.90, 0.25, 0.330, 0.425) == Approx(3.617).epsilon(5e-4));
+  // MATH.md's worked Tables 2-3: alpha = 3.617, 3.713, 2.916, 2.867 (4 printed digits).
+  const double alpha_table[4] = {3.617, 3.713, 2.916, 2.867};
+  for (int i = 0; i < 4; ++i)
+    CHECK(alpha_of(rows[i][0], rows[i][1], rows[i][2], rows[i][3]) == Approx(alpha_table[i]).margin(5e-4));
 }
 
 TEST_CASE("solve_mu_m: the deterministic limit gives mu_m = 1 / (alpha kappa_K)", "[estimation]") {
