@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of replicate 0; replicate r uses seed + r");
   app.add_option("--tolerance", tolerance, "allowed |coverage - 0.95| (default 0.03; --quick: 0.08)");
+  std::string mu_I_method = "mle";
+  app.add_option("--mu-I-method", mu_I_method, "mu_I estimator: mle (default) or sd (the paper's sd ratio)")
+      ->check(CLI::IsMember({"mle", "sd"}));
   std::string export_dir;
   app.add_option("--export-csv", export_dir,
                  "write replicate 0 as <dir>/wall.csv and <dir>/section.csv (the `janssen estimate` inputs) and exit");
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
   }
   Options options;
   options.gof_h = {};  // goodness of fit is not part of this validation
+  if (mu_I_method == "sd") options.scan.friction_ratio = FrictionRatioMethod::sd_ratio;
   options.prediction_points = 2;
 
   std::vector<std::vector<double>> values(8), ses(8);
@@ -94,8 +98,8 @@ int main(int argc, char** argv) {
   std::printf("validate_estimation: %d synthetic silos (depth %g R, cell %g, sections every %g), seeds %llu..%llu, %.1f s\n",
               replicates, depth, truth.cell, truth.section_spacing, static_cast<unsigned long long>(seed),
               static_cast<unsigned long long>(seed + replicates - 1), seconds);
-  std::printf("truth: kappa_K = %g, I_K = %g, mu_m = %g, mu_I = %g (paper e = 1.21); failed replicates: %d\n",
-              truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, failures);
+  std::printf("truth: kappa_K = %g, I_K = %g, mu_m = %g, mu_I = %g (paper e = 1.21); mu_I method %s; failed replicates: %d\n",
+              truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, mu_I_method.c_str(), failures);
   std::printf("%-10s %10s %10s %9s %10s %10s %9s %9s\n", "parameter", "truth", "mean", "rel.bias", "sd", "mean se",
               "coverage", "+-2se");
   bool ok = n > 0 && failures <= replicates / 100;
