@@ -6,6 +6,9 @@
 
 namespace janssen::cli {
 
+void add_moments_command(CLI::App& app);
+void register_fill(CLI::App& app);     // janssen fill (cmd_fill.cpp)
+void register_measure(CLI::App& app);  // janssen measure (cmd_measure.cpp)
 void register_estimate(CLI::App& app);  // cmd_estimate.cpp
 
 }  // namespace janssen::cli
