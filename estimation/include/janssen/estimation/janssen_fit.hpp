@@ -60,6 +60,8 @@ double janssen_mean_dalpha(double alpha, double x);
 // weight(x) > 0 gives w_j; an empty function means uniform weights. Throws std::invalid_argument for
 // invalid sections/options, fewer than 3 sections in the range or a non-positive weight, and
 // EstimationError with the GSL flag name ("GSL_EMAXITER", ...) when the driver fails.
+// GSL's error handler (process-global) is switched off during the call and restored after it, so
+// GSL errors come back as status codes; do not run it concurrently with code that relies on the handler.
 JanssenFit fit_janssen(const CrossSections& sections, const JanssenFitOptions& options = {},
                        const std::function<double(double)>& weight = {});
 
