@@ -108,13 +108,16 @@ std::vector<ScanRow> window_scan(const WallContacts& wall, const CrossSections& 
       const double b1 = h / (r * r), b2 = -2 * h * k / (r * r * r);
       row.kappa_K = normal_interval(k / r, std::sqrt(a1 * a1 * vk + 2 * a1 * a2 * ckr + a2 * a2 * vr));
       row.I_K = normal_interval(h * k / (r * r), std::sqrt(b1 * b1 * vk + 2 * b1 * b2 * ckr + b2 * b2 * vr));
-      // mu_I: delete-one-window jackknife over the independent windows.
+      // mu_I: delete-a-group jackknife over the independent windows, in at most 50 groups of
+      // consecutive windows (one window per group when there are fewer; cost O(50 n)).
       const double mu = ratio(options, w.G, w.K);
-      const std::size_t n = w.size();
-      std::vector<double> g(n - 1), kk(n - 1), reps;
-      for (std::size_t drop = 0; drop < n; ++drop) {
-        for (std::size_t i = 0, j = 0; i < n; ++i)
-          if (i != drop) { g[j] = w.G[i]; kk[j] = w.K[i]; ++j; }
+      const std::size_t n = w.size(), groups = std::min<std::size_t>(n, 50);
+      std::vector<double> g, kk, reps;
+      for (std::size_t drop = 0; drop < groups; ++drop) {
+        g.clear();
+        kk.clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (i * groups / n != drop) { g.push_back(w.G[i]); kk.push_back(w.K[i]); }
         reps.push_back(ratio(options, g, kk));
       }
       double m = 0, s = 0;

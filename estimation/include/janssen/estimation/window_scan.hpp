@@ -5,7 +5,8 @@
 //   kappa_K(h) = k / lambda,      I_K(h) = h k / lambda^2
 // (K_h ~ Gamma(shape h kappa_K^2 / I_K, rate h kappa_K / I_K) when K is gamma white noise), with
 // standard errors by the delta method from the observed information, and the friction-intensity
-// ratio of step 5 over the same windows, with a delete-one-window jackknife standard error:
+// ratio of step 5 over the same windows, with a delete-a-group jackknife standard error (at most 50
+// groups of consecutive windows):
 //   gamma_intensities (default): mu_I(h) = sqrt(I_G(h) / I_K(h)), both intensities from the gamma MLE
 //     (I_G(h) = h k_G / lambda_G^2 of the shear factors G_h): the model's own relation I = mu_I^2 I_K;
 //   sd_ratio (the paper's wording): mu_I(h) = sd(G_h) / sd(K_h), sample standard deviations.
