@@ -56,6 +56,13 @@ double friction_intensity_ratio_mle(const std::vector<double>& G, const std::vec
   if (G.size() != K.size())
     throw std::invalid_argument("janssen::estimation::friction_intensity_ratio_mle: arguments G and K have unequal lengths (" +
                                 std::to_string(G.size()) + ", " + std::to_string(K.size()) + ")");
+  for (std::size_t i = 0; i < G.size(); ++i)
+    if (G[i] < 0)
+      throw std::invalid_argument("janssen::estimation::friction_intensity_ratio_mle: argument G[" + std::to_string(i) +
+                                  "] = " + check::format_value(G[i]) +
+                                  " is invalid: the gamma intensity ratio needs shear factors >= 0 (a window where "
+                                  "the walls push the material down); use FrictionRatioMethod::sd_ratio "
+                                  "(janssen estimate --mu-I-method sd)");
   const GammaFit fg = fit_gamma(G, mle), fk = fit_gamma(K, mle);
   // I_G / I_K = (k_G / lambda_G^2) / (k_K / lambda_K^2); the window length h cancels.
   return std::sqrt((fg.shape / (fg.rate * fg.rate)) / (fk.shape / (fk.rate * fk.rate)));

@@ -46,5 +46,7 @@ TEST_CASE("friction ratios: sd ratio and MLE intensity ratio recover mu_I for sc
   CHECK(friction_intensity_ratio(G, K) == Approx(0.43).epsilon(1e-13));
   CHECK(friction_intensity_ratio_mle(G, K) == Approx(0.43).epsilon(1e-9));
   CHECK_THROWS_AS(friction_intensity_ratio({1.0}, {1.0}), std::invalid_argument);
+  CHECK_THROWS_WITH(friction_intensity_ratio_mle({0.5, -0.1, 0.7}, {1.0, 1.2, 0.9}), Catch::Contains("sd_ratio"));
+  CHECK(friction_intensity_ratio({0.5, -0.1, 0.7}, {1.0, 1.2, 0.9}) > 0);  // the sd ratio accepts either sign
   CHECK_THROWS_AS(friction_intensity_ratio({1.0, 2.0}, {1.0, 1.0}), std::invalid_argument);
 }
