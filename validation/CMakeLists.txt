@@ -16,6 +16,9 @@ target_sources(janssen_cli PRIVATE
 target_link_libraries(janssen_cli PRIVATE janssen_hdf5)
 # `janssen estimate`
 target_sources(janssen_cli PRIVATE
+  src/cmd_estimate.cpp
+  src/estimate_csv.cpp
+  src/estimate_json.cpp
 )
 # `janssen fill`, `janssen measure`
 target_sources(janssen_cli PRIVATE
@@ -62,5 +65,19 @@ if(JANSSEN_BUILD_TESTS)
   if(JANSSEN_LONG_TESTS)
     add_test(NAME validate_moments_full COMMAND validate_moments --threads 2)
     set_tests_properties(validate_moments_full PROPERTIES LABELS "long" TIMEOUT 7200)
+  endif()
+endif()
+
+# validate_estimation: bias and coverage of the section-4 procedure on synthetic silos.
+add_executable(validate_estimation src/validate_estimation.cpp)
+set_target_properties(validate_estimation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(validate_estimation PRIVATE janssen::estimation CLI11::CLI11)
+janssen_warnings(validate_estimation)
+if(JANSSEN_BUILD_TESTS)
+  add_test(NAME validate_estimation_quick COMMAND validate_estimation --quick)
+  set_tests_properties(validate_estimation_quick PROPERTIES LABELS validation TIMEOUT 300)
+  if(JANSSEN_LONG_TESTS)
+    add_test(NAME validate_estimation_full COMMAND validate_estimation --replicates 1000)
+    set_tests_properties(validate_estimation_full PROPERTIES LABELS long TIMEOUT 3600)
   endif()
 endif()

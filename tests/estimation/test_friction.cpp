@@ -18,8 +18,10 @@ TEST_CASE("solve_mu_m: inverts alpha_of to 1e-14 relative, including the paper's
     const double alpha = alpha_of(r[0], r[1], r[2], r[3]);
     CHECK(std::abs(solve_mu_m(alpha, r[0], r[1], r[3]) - r[2]) < 1e-14 * r[2]);
   }
-  // MATH.md: alpha = 3.617 at e = 1.21 (kappa = 0.2970, I = 0.04516).
-  CHECK(alpha_of(0.90, 0.25, 0.330, 0.425) == Approx(3.617).epsilon(5e-4));
+  // MATH.md's worked Tables 2-3: alpha = 3.617, 3.713, 2.916, 2.867 (4 printed digits).
+  const double alpha_table[4] = {3.617, 3.713, 2.916, 2.867};
+  for (int i = 0; i < 4; ++i)
+    CHECK(alpha_of(rows[i][0], rows[i][1], rows[i][2], rows[i][3]) == Approx(alpha_table[i]).margin(5e-4));
 }
 
 TEST_CASE("solve_mu_m: the deterministic limit gives mu_m = 1 / (alpha kappa_K)", "[estimation]") {
@@ -44,5 +46,7 @@ TEST_CASE("friction ratios: sd ratio and MLE intensity ratio recover mu_I for sc
   CHECK(friction_intensity_ratio(G, K) == Approx(0.43).epsilon(1e-13));
   CHECK(friction_intensity_ratio_mle(G, K) == Approx(0.43).epsilon(1e-9));
   CHECK_THROWS_AS(friction_intensity_ratio({1.0}, {1.0}), std::invalid_argument);
+  CHECK_THROWS_WITH(friction_intensity_ratio_mle({0.5, -0.1, 0.7}, {1.0, 1.2, 0.9}), Catch::Contains("sd_ratio"));
+  CHECK(friction_intensity_ratio({0.5, -0.1, 0.7}, {1.0, 1.2, 0.9}) > 0);  // the sd ratio accepts either sign
   CHECK_THROWS_AS(friction_intensity_ratio({1.0, 2.0}, {1.0, 1.0}), std::invalid_argument);
 }

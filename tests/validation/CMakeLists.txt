@@ -7,3 +7,8 @@ add_dependencies(test_cmd_moments janssen_cli_main)
 
 # fill/measure
 janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS validation)
+
+# `janssen estimate` (the command's CSV readers, JSON writer and error messages).
+janssen_add_catch_test(test_cmd_estimate
+  SOURCES test_cmd_estimate.cpp
+  LIBS janssen_cli nlohmann_json::nlohmann_json LABELS estimation)
