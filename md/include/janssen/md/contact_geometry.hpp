@@ -56,12 +56,15 @@ inline ContactGeometry disk_disk_contact(double xi, double yi, double ri, double
 
 // Perram-Wertheim maximiser of f(l) for r = c_j - c_i, started at lambda0 and safeguarded by
 // bisection on the bracket [0, 1] (Newton steps leaving the current bracket are replaced by its
-// midpoint). Stops when a step or the bracket is below tolerance, or after max_iterations.
+// midpoint). Stops when the Newton step |f'/f''| or the bracket is below tolerance, or after
+// max_iterations; returns f, lambda and u at the last point evaluated.
 struct PerramWertheim {
-  double F = 0;        // max f
-  double lambda = 0.5; // argmax
+  double F = 0;        // max f (f at lambda)
+  double lambda = 0.5; // argmax: the last point evaluated
+  double lambda_next = 0.5;  // lambda plus the last Newton step: the warm start for the next call
   double ux = 0, uy = 0;  // u = G(lambda)^-1 r
   int iterations = 0;
+  bool separated_early = false;  // stopped at the first point because f(lambda0) >= 1 (so F >= 1)
 };
 
 inline double pw_f(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix& B, double l, double& ux,
@@ -74,8 +77,11 @@ inline double pw_f(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix
   return l * m * (rx * ux + ry * uy);
 }
 
+// stop_if_separated: return after the first evaluation when f(lambda0) >= 1 (then F >= 1: no
+// overlap), which makes the separation test of a warm-started pair cost one evaluation.
 inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix& B,
-                                      double lambda0, int max_iterations, double tolerance) {
+                                      double lambda0, int max_iterations, double tolerance,
+                                      bool stop_if_separated = false) {
   double lo = 0.0, hi = 1.0;
   double l = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
   PerramWertheim out;
@@ -89,25 +95,38 @@ inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A
     const double Bux = B.xx * ux + B.xy * uy, Buy = B.xy * ux + B.yy * uy;
     const double uAu = ux * Aux + uy * Auy, uBu = ux * Bux + uy * Buy;
     const double g = m * m * uAu - l * l * uBu;  // f'(l)
-    if (g > 0) lo = l; else hi = l;
     // f''(l) = -2 m uAu - 2 l uBu + 2 u'.w, u' = -G^-1 (B - A) u, w = m^2 A u - l^2 B u.
     const double dx = Bux - Aux, dy = Buy - Auy;
     const double upx = -(gyy * dx - gxy * dy) * idet, upy = -(gxx * dy - gxy * dx) * idet;
     const double wx = m * m * Aux - l * l * Bux, wy = m * m * Auy - l * l * Buy;
     const double gp = -2.0 * m * uAu - 2.0 * l * uBu + 2.0 * (upx * wx + upy * wy);
+    out.lambda = l;
+    out.lambda_next = l;
+    out.F = l * m * (rx * ux + ry * uy);
+    out.ux = ux;
+    out.uy = uy;
+    if (stop_if_separated && it == 1 && out.F >= 1.0) {
+      out.separated_early = true;
+      break;
+    }
+    // Converged: the Newton step is below tolerance; f(l) is then within O(step^2) of F.
+    if (gp < 0.0 && std::fabs(g) < tolerance * -gp) {
+      const double next = l - g / gp;
+      if (next > 0.0 && next < 1.0) out.lambda_next = next;
+      break;
+    }
+    if (g > 0) lo = l; else hi = l;
+    if (hi - lo < tolerance) break;
     double next = (gp < 0.0) ? l - g / gp : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const double step = std::fabs(next - l);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // bisection safeguard
     l = next;
-    if (step < tolerance || hi - lo < tolerance) break;
   }
-  out.lambda = l;
-  out.F = pw_f(rx, ry, A, B, l, out.ux, out.uy);
   return out;
 }
 
 // Ellipse-ellipse contact. Cheap rejections first: bounding circles (d >= ai + aj), then
-// f(lambda0) >= 1 (F >= f(l) for every l, so no overlap). line_of_centres: the normal is r/d and
+// f(lambda0) >= 1 (F >= f(l) for every l, so no overlap). g.lambda is the warm start for the
+// next call (PerramWertheim::lambda_next). line_of_centres: the normal is r/d and
 // the contact point is projected onto the line of centres (the normal force has no torque).
 inline ContactGeometry ellipse_ellipse_contact(double xi, double yi, double ai, const ShapeMatrix& A, double xj,
                                                double yj, double aj, const ShapeMatrix& B, double lambda0,
@@ -117,11 +136,8 @@ inline ContactGeometry ellipse_ellipse_contact(double xi, double yi, double ai, 
   const double rx = xj - xi, ry = yj - yi;
   const double d2 = rx * rx + ry * ry, rs = ai + aj;
   if (d2 >= rs * rs || d2 == 0.0) return g;
-  double ux, uy;
-  const double l0 = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
-  if (pw_f(rx, ry, A, B, l0, ux, uy) >= 1.0) return g;
-  const PerramWertheim pw = perram_wertheim(rx, ry, A, B, l0, max_iterations, tolerance);
-  g.lambda = pw.lambda;
+  const PerramWertheim pw = perram_wertheim(rx, ry, A, B, lambda0, max_iterations, tolerance, true);
+  g.lambda = pw.lambda_next;
   if (!(pw.F < 1.0)) return g;
   const double d = std::sqrt(d2);
   g.touching = true;

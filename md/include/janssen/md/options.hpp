@@ -38,7 +38,11 @@ struct Options {
   // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (paper, LAMMPS).
   bool clamp_attractive_normal_force = false;  // true: Fn = max(Fn, 0)
   int pw_max_iterations = 60;            // Perram-Wertheim maximiser (Newton + bisection)
-  double pw_tolerance = 1e-13;           // stop when the bracket on lambda is below this
+  // Stop when the Newton step on lambda is below this. F is stationary in lambda, so its error is
+  // O(tolerance^2); the normal and contact point are off by O(tolerance). Warm-started pairs in a
+  // slow bed need one or two evaluations per step. (1e-8 was observed to keep small ellipse piles
+  // rocking longer; see docs/md.md.)
+  double pw_tolerance = 1e-10;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;

@@ -1,0 +1,116 @@
+// md_benchmark: throughput of the janssen::md engine on a settled bed, in particle-steps per second.
+//   md_benchmark --shape disk|ellipse --aspect E --particles N --steps S --threads T
+// Builds a jittered lattice bed in a flat-bottomed silo (width from the paper's Table 1 for the
+// aspect ratio, else 0.40 m), settles it (not timed: 1 s at dt = 5e-5, then dt = 1e-5 until the
+// kinetic energy per particle is below 1e-9 J or 2e5 steps), then times S steps at dt = 1e-5.
+// The last line is `particle_steps_per_second: <value>`.
+#include <CLI/CLI.hpp>
+#include <Random123/philox.h>
+#include <Random123/uniform.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "janssen/md/random_streams.hpp"
+#include "janssen/md/system.hpp"
+
+namespace md = janssen::md;
+
+namespace {
+
+double philox_uniform(std::uint32_t seed, std::uint32_t stream, std::uint64_t index) {
+  r123::Philox4x32 gen;
+  r123::Philox4x32::ctr_type c = {{static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(index >> 32), 0, 0}};
+  r123::Philox4x32::key_type k = {{seed, stream}};
+  const auto r = gen(c, k);
+  return r123::u01<double>((static_cast<std::uint64_t>(r[1]) << 32) | r[0]);
+}
+
+// Paper Table 1: silo width 2R [m] by aspect ratio.
+double table1_width(double e) {
+  const double table[][2] = {{1.00, 0.40}, {1.04, 0.408}, {1.21, 0.396}, {2.25, 0.42}, {3.00, 0.4157}, {4.00, 0.40}};
+  for (const auto& row : table)
+    if (std::fabs(row[0] - e) < 1e-9) return row[1];
+  return 0.40;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"janssen::md throughput on a settled bed (particle-steps per second)"};
+  std::string shape = "disk";
+  double aspect = 0;  // 0: 1 for disks, 2.25 for ellipses
+  std::size_t particles = 2601;
+  std::uint64_t steps = 20000;
+  int threads = 1;
+  std::uint32_t seed = 4928459u;
+  app.add_option("--shape", shape, "disk or ellipse")->check(CLI::IsMember({"disk", "ellipse"}));
+  app.add_option("--aspect", aspect, "aspect ratio a/b >= 1 (ab = 1 cm^2); default 1 (disk) or 2.25 (ellipse)");
+  app.add_option("--particles", particles, "number of particles")->check(CLI::Range(std::size_t{1}, std::size_t{10000000}));
+  app.add_option("--steps", steps, "timed steps at dt = 1e-5 s")->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  app.add_option("--seed", seed, "seed of the bed's Philox streams");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const md::ShapeKind kind = shape == "disk" ? md::ShapeKind::disk : md::ShapeKind::ellipse;
+    if (aspect == 0) aspect = kind == md::ShapeKind::disk ? 1.0 : 2.25;
+    if (kind == md::ShapeKind::disk && aspect != 1.0) throw std::invalid_argument("--aspect must be 1 for --shape disk");
+    const auto [a, b] = md::semi_axes_for_aspect(aspect);
+    const double width = table1_width(aspect), R = width / 2;
+
+    md::Options o;
+    o.threads = threads;
+    o.time_step = 5e-5;
+    md::System sys(kind, md::Material{}, o, md::silo_walls(R));
+    // Jittered lattice of pitch 2a + 0.2 b, random angles and velocities in [-0.05, 0.05] m/s.
+    const double gap = 0.2 * b, pitch = 2 * a + gap;
+    const std::size_t per_row = static_cast<std::size_t>(std::floor((width - 2 * a - gap) / pitch)) + 1;
+    for (std::size_t k = 0; k < particles; ++k) {
+      md::ParticleSpec s;
+      const double u1 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k);
+      const double u2 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k + 1);
+      const double u3 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k + 2);
+      s.x = -R + a + gap + static_cast<double>(k % per_row) * pitch + 0.4 * gap * (u1 - 0.5);
+      s.y = a + gap + static_cast<double>(k / per_row) * pitch + 0.4 * gap * (u2 - 0.5);
+      s.angle = kind == md::ShapeKind::ellipse ? M_PI * u3 : 0.0;
+      s.vx = 0.1 * (philox_uniform(seed, md::streams::benchmark_bed_velocity, 2 * k) - 0.5);
+      s.vy = 0.1 * (philox_uniform(seed, md::streams::benchmark_bed_velocity, 2 * k + 1) - 0.5);
+      s.a = a;
+      s.b = b;
+      sys.add_particle(s);
+    }
+    std::printf("shape: %s\naspect: %.17g\nparticles: %zu\nsilo_width_m: %.17g\nthreads: %d\n", shape.c_str(), aspect,
+                particles, width, threads);
+    const auto t0 = std::chrono::steady_clock::now();
+    sys.step(20000);  // 1 s at dt = 5e-5
+    o.time_step = 1e-5;
+    sys.set_options(o);
+    std::uint64_t relax = 0;
+    while (relax < 200000 && sys.kinetic_energy() > 1e-9 * static_cast<double>(particles)) {
+      sys.step(1000);
+      relax += 1000;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    std::printf("settle_wall_seconds: %.3f\nsettle_relax_steps: %llu\nsettled_ke_per_particle_J: %.3e\n",
+                std::chrono::duration<double>(t1 - t0).count(), static_cast<unsigned long long>(relax),
+                sys.kinetic_energy() / static_cast<double>(particles));
+    const std::uint64_t rebuilds0 = sys.neighbour_rebuilds();
+    const auto t2 = std::chrono::steady_clock::now();
+    sys.step(steps);
+    const auto t3 = std::chrono::steady_clock::now();
+    const double secs = std::chrono::duration<double>(t3 - t2).count();
+    std::printf("timed_steps: %llu\ntimed_seconds: %.6f\nneighbour_rebuilds: %llu\ncontacts: %zu\n"
+                "ke_per_particle_J: %.3e\n",
+                static_cast<unsigned long long>(steps), secs,
+                static_cast<unsigned long long>(sys.neighbour_rebuilds() - rebuilds0), sys.contacts().size(),
+                sys.kinetic_energy() / static_cast<double>(particles));
+    std::printf("particle_steps_per_second: %.6e\n", static_cast<double>(particles) * static_cast<double>(steps) / secs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "md_benchmark: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
