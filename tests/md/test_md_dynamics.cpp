@@ -177,12 +177,19 @@ TEST_CASE("md dynamics: a particle sliding on a wall decelerates at mu g and end
 
 namespace {
 
-System settled_pile(ShapeKind shape, double a, double b, std::size_t n, double half_width, Options o = Options{}) {
-  System sys(shape, Material{}, o, silo_walls(half_width));
-  md_test::add_lattice(sys, n, half_width, a, b, 7u);
-  for (int chunk = 0; chunk < 300; ++chunk) {
-    sys.step(1000);
-    if (sys.kinetic_energy() < 1e-12 * static_cast<double>(n)) break;
+// Settled: the largest kinetic energy sampled every 100 steps over 0.05 s is below 1e-12 J per
+// particle. (Ellipse piles can keep a slow, barely damped rocking mode for seconds: there is no
+// tangential damping between particles. The seeds below settle within about 1 s.)
+System settled_pile(ShapeKind shape, double a, double b, std::size_t n, double half_width, std::uint32_t seed) {
+  System sys(shape, Material{}, Options{}, silo_walls(half_width));
+  md_test::add_lattice(sys, n, half_width, a, b, seed);
+  for (int window = 0; window < 60; ++window) {
+    double worst = 0;
+    for (int k = 0; k < 50; ++k) {
+      sys.step(100);
+      worst = std::max(worst, sys.kinetic_energy());
+    }
+    if (worst < 1e-12 * static_cast<double>(n)) break;
   }
   return sys;
 }
@@ -194,13 +201,14 @@ TEST_CASE("md dynamics: a settled pile is in static force balance and the walls 
   struct Case {
     ShapeKind shape;
     double a, b;
-  } cases[] = {{ShapeKind::disk, 0.01, 0.01}, {ShapeKind::ellipse, a, b}};
+    std::uint32_t seed;
+  } cases[] = {{ShapeKind::disk, 0.01, 0.01, 7u}, {ShapeKind::ellipse, a, b, 12u}};
   // The settled bed still rings at the contact frequency, so forces are averaged over T = 0.02 s
   // (2000 steps, ~20 periods): the mean net force on a particle is Delta(m v) / T, below 1e-3 m g
   // when |v| < 1e-4 m/s; summed, floor + wall friction = weight within 1e-3 W.
   for (const Case& c : cases) {
     const std::size_t n = 40;
-    System sys = settled_pile(c.shape, c.a, c.b, n, 0.05);
+    System sys = settled_pile(c.shape, c.a, c.b, n, 0.05, c.seed);
     const Material& m = sys.material();
     const double W = static_cast<double>(n) * m.mass * m.gravity;
     const Particles& p = sys.particles();

@@ -57,11 +57,11 @@ inline ContactGeometry disk_disk_contact(double xi, double yi, double ri, double
 // Perram-Wertheim maximiser of f(l) for r = c_j - c_i, started at lambda0 and safeguarded by
 // bisection on the bracket [0, 1] (Newton steps leaving the current bracket are replaced by its
 // midpoint). Stops when the Newton step |f'/f''| or the bracket is below tolerance, or after
-// max_iterations; returns f, lambda and u at the last point evaluated.
+// max_iterations.
 struct PerramWertheim {
   double F = 0;        // max f (f at lambda)
-  double lambda = 0.5; // argmax: the last point evaluated
-  double lambda_next = 0.5;  // lambda plus the last Newton step: the warm start for the next call
+  double lambda = 0.5; // argmax
+  double lambda_next = 0.5;  // warm start for the next call (= lambda)
   double ux = 0, uy = 0;  // u = G(lambda)^-1 r
   int iterations = 0;
   bool separated_early = false;  // stopped at the first point because f(lambda0) >= 1 (so F >= 1)
@@ -109,10 +109,18 @@ inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A
       out.separated_early = true;
       break;
     }
-    // Converged: the Newton step is below tolerance; f(l) is then within O(step^2) of F.
+    // Converged: the Newton step delta = -f'/f'' is below tolerance. Finish on the quadratic model:
+    // lambda + delta (error O(delta^2)), F = f + f' delta / 2 (error O(delta^3)), u + delta u'
+    // (error O(delta^2)); so a warm-started pair costs one evaluation.
     if (gp < 0.0 && std::fabs(g) < tolerance * -gp) {
-      const double next = l - g / gp;
-      if (next > 0.0 && next < 1.0) out.lambda_next = next;
+      const double delta = -g / gp;
+      if (l + delta > 0.0 && l + delta < 1.0) {
+        out.lambda = l + delta;
+        out.F += 0.5 * g * delta;
+        out.ux += delta * upx;
+        out.uy += delta * upy;
+      }
+      out.lambda_next = out.lambda;
       break;
     }
     if (g > 0) lo = l; else hi = l;

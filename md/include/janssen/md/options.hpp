@@ -38,11 +38,10 @@ struct Options {
   // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (paper, LAMMPS).
   bool clamp_attractive_normal_force = false;  // true: Fn = max(Fn, 0)
   int pw_max_iterations = 60;            // Perram-Wertheim maximiser (Newton + bisection)
-  // Stop when the Newton step on lambda is below this. F is stationary in lambda, so its error is
-  // O(tolerance^2); the normal and contact point are off by O(tolerance). Warm-started pairs in a
-  // slow bed need one or two evaluations per step. (1e-8 was observed to keep small ellipse piles
-  // rocking longer; see docs/md.md.)
-  double pw_tolerance = 1e-10;
+  // Perram-Wertheim converged when the Newton step delta on lambda is below this; the result is
+  // finished on the quadratic model, so lambda, the normal and the contact point are off by
+  // O(delta^2) ~ 1e-12 and F by O(delta^3). A warm-started pair needs one evaluation per step.
+  double pw_tolerance = 1e-6;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
