@@ -64,7 +64,7 @@ struct System::Impl {
   std::vector<double> lambda;             // PW maximiser; 0.5 when bounding circles apart
   std::vector<PairForce> pair_force;
   std::vector<ContactView> pair_view;
-  std::vector<std::uint8_t> pair_touch;
+  std::vector<std::uint32_t> pair_touch;  // not char: char stores alias everything
   std::vector<std::uint32_t> rev_start, rev_pair;  // pairs (k) where particle is j, sorted by i
   std::vector<double> x_build, y_build;
   double max_disp2 = 0;  // of the last drift, relative to the build positions
@@ -72,7 +72,7 @@ struct System::Impl {
   // Wall records: index i * walls.size() + w.
   std::vector<double> wall_spring;
   std::vector<ContactView> wall_view;
-  std::vector<std::uint8_t> wall_touch;
+  std::vector<std::uint32_t> wall_touch;
 
   bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
 

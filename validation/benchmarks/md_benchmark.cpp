@@ -2,13 +2,14 @@
 //   md_benchmark --shape disk|ellipse --aspect E --particles N --steps S --threads T
 // Builds a jittered lattice bed in a flat-bottomed silo (width from the paper's Table 1 for the
 // aspect ratio, else 0.40 m), settles it (not timed: 1 s at dt = 5e-5, then dt = 1e-5 until the
-// kinetic energy per particle is below 1e-9 J or 2e5 steps), then times S steps at dt = 1e-5.
+// kinetic energy per particle is below 1e-9 J or 5e4 steps), then times S steps at dt = 1e-5.
 // The last line is `particle_steps_per_second: <value>`.
 #include <CLI/CLI.hpp>
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
     o.time_step = 1e-5;
     sys.set_options(o);
     std::uint64_t relax = 0;
-    while (relax < 200000 && sys.kinetic_energy() > 1e-9 * static_cast<double>(particles)) {
+    while (relax < 50000 && sys.kinetic_energy() > 1e-9 * static_cast<double>(particles)) {
       sys.step(1000);
       relax += 1000;
     }
@@ -98,10 +99,16 @@ int main(int argc, char** argv) {
                 std::chrono::duration<double>(t1 - t0).count(), static_cast<unsigned long long>(relax),
                 sys.kinetic_energy() / static_cast<double>(particles));
     const std::uint64_t rebuilds0 = sys.neighbour_rebuilds();
+    std::timespec c2, c3;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c2);
     const auto t2 = std::chrono::steady_clock::now();
     sys.step(steps);
     const auto t3 = std::chrono::steady_clock::now();
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c3);
     const double secs = std::chrono::duration<double>(t3 - t2).count();
+    const double cpu = static_cast<double>(c3.tv_sec - c2.tv_sec) + 1e-9 * static_cast<double>(c3.tv_nsec - c2.tv_nsec);
+    // CPU seconds of all threads; on a loaded machine wall time overstates the cost.
+    std::printf("timed_cpu_seconds: %.6f\n", cpu);
     std::printf("timed_steps: %llu\ntimed_seconds: %.6f\nneighbour_rebuilds: %llu\ncontacts: %zu\n"
                 "ke_per_particle_J: %.3e\n",
                 static_cast<unsigned long long>(steps), secs,
