@@ -12,3 +12,7 @@ add_executable(mc_runtime_error_benchmark mc_runtime_error_benchmark.cpp)
 set_target_properties(mc_runtime_error_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${JANSSEN_BENCH_DIR})
 target_link_libraries(mc_runtime_error_benchmark PRIVATE janssen::core)
 janssen_warnings(mc_runtime_error_benchmark)
+# DEM engine throughput (janssen::md), compared with LAMMPS in docs/benchmarks.md.
+add_executable(md_benchmark md_benchmark.cpp)
+target_link_libraries(md_benchmark PRIVATE janssen::md CLI11::CLI11 janssen_random123)
+set_target_properties(md_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${JANSSEN_BENCH_DIR})

@@ -38,7 +38,10 @@ struct Options {
   // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (paper, LAMMPS).
   bool clamp_attractive_normal_force = false;  // true: Fn = max(Fn, 0)
   int pw_max_iterations = 60;            // Perram-Wertheim maximiser (Newton + bisection)
-  double pw_tolerance = 1e-13;           // stop when the bracket on lambda is below this
+  // Perram-Wertheim converged when the Newton step delta on lambda is below this; the result is
+  // finished on the quadratic model, so lambda, the normal and the contact point are off by
+  // O(delta^2) ~ 1e-12 and F by O(delta^3). A warm-started pair needs one evaluation per step.
+  double pw_tolerance = 1e-6;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
