@@ -2,3 +2,4 @@
 
 # fill/measure
 janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS validation)
+janssen_add_catch_test(test_fill_measure SOURCES test_fill_measure.cpp LIBS janssen_cli LABELS validation)

@@ -210,6 +210,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     TableReader t(sub("relax"), "relax.", source);
     f.relax_ke_per_particle = t.number("ke_per_particle", f.relax_ke_per_particle, 0, inf, true, "a value > 0 [J]");
     f.relax_ke_max = t.number("ke_max", f.relax_ke_max, 0, inf, true, "a value > 0 [J]");
+    f.relax_force_ratio = t.number("force_ratio", f.relax_force_ratio, 0, inf, true, "a ratio > 0 (mean |F_i| / m g)");
+    f.relax_quiet_checks = std::uint64_t(t.integer("quiet_checks", std::int64_t(f.relax_quiet_checks), 1, 100000000));
+    f.relax_quench = t.boolean("quench", f.relax_quench);
     f.relax_min_time = t.number("min_time", f.relax_min_time, 0, inf, false, "a value >= 0 [s]");
     f.relax_max_time = t.number("max_time", f.relax_max_time, 0, inf, true, "a value > 0 [s]");
     t.finish();
