@@ -58,80 +58,79 @@ bool same_state(const State& a, const State& b) {
 
 }  // namespace
 
-TEST_CASE("silo fill: a relaxed small filling holds every particle inside the silo and reaches the KE threshold", "[md][slow]") {
-  const SiloFill& f = relaxed_small_filling();
-  const FillProgress& p = f.progress();
-  CHECK(p.phase == FillPhase::done);
-  CHECK(p.relaxed);
-  CHECK(p.dropped == 48);
-  CHECK(p.timeouts == 0);
-  CHECK(p.kinetic_energy / 48 < small_fill().relax_ke_per_particle);
-  const Particles& q = f.system().particles();
-  REQUIRE(q.size() == 48);
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    CHECK(std::abs(q.x[i]) < 0.04);
-    CHECK(q.y[i] > 0);
-  }
-}
-
-TEST_CASE("silo fill: wall shear on both walls plus floor load equals the weight to 1e-3 on a relaxed filling", "[md][slow]") {
-  const Measurement m = measure(make_snapshot(relaxed_small_filling().system()));
-  INFO("walls " << (m.wall_shear_left + m.wall_shear_right) / m.total_weight << " W, floor " << m.floor_load / m.total_weight
-                << " W, residual " << m.balance_relative);
-  CHECK(std::abs(m.balance_relative) < 1e-3);
-  CHECK(m.packing_fraction > 0.5);
-  CHECK(m.packing_fraction < 0.95);
-  CHECK(m.coordination_number > 2.0);
-}
-
-TEST_CASE("silo fill: the cut stress equals weight above minus wall shear above within the net-force bound", "[md][slow]") {
-  const System& sys = relaxed_small_filling().system();
-  const PileSnapshot snap = make_snapshot(sys);
-  const Measurement m = measure(snap);
-  // The part above a cut is in equilibrium up to the net forces F_i of its particles:
-  // |2R sigma_v(y) - (W_above - G_above)| <= sum_i |F_i| (all particles: a bound for every cut).
-  const Particles& p = sys.particles();
-  double residual_bound = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) residual_bound += std::hypot(p.fx[i], p.fy[i]);
-  residual_bound += 1e-12 * m.total_weight;  // round-off of the sums
-  REQUIRE(!m.sections.empty());
-  for (const auto& sec : m.sections) {
-    double above = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.y[i] > sec.height) above += p.mass[i] * sys.material().gravity;
-    for (const auto& w : snap.walls)
-      if (w.wall != Boundary::floor && w.point.y() > sec.height) above -= w.force_on_particle.y();
-    INFO("y = " << sec.height << ": 2R sigma_v = " << 2 * m.half_width * sec.sigma_v << ", W - G above = " << above);
-    CHECK(std::abs(2 * m.half_width * sec.sigma_v - above) <= residual_bound);
-  }
-  CHECK(residual_bound < 1e-3 * m.total_weight);
-}
-
-TEST_CASE("silo fill: Love-Weber slab averages agree with the cut stress up to the face-crossing branches", "[md][slow]") {
-  MeasureOptions opt;
-  opt.love_weber_slab = 1.0;
-  const PileSnapshot snap = make_snapshot(relaxed_small_filling().system());
-  const Measurement m = measure(snap, opt);
-  REQUIRE(m.slabs.size() >= 2);
-  // The two averages differ only by the parts of the branch segments (centre -> contact point) that
-  // cross a slab face: |LW - cut| <= (1/(2R h)) sum over crossing segments |f_y| |c_y - p_y|.
-  for (const auto& s : m.slabs) {
-    double bound = 0;
-    auto add = [&](double py, double cy, double fy) {
-      for (double face : {s.y_lo, s.y_hi})
-        if ((py - face) * (cy - face) < 0) bound += std::abs(fy) * std::abs(cy - py);
-    };
-    for (const auto& c : snap.pairs) {
-      add(snap.centre[c.i].y(), c.point.y(), c.force_on_i.y());
-      add(snap.centre[c.j].y(), c.point.y(), -c.force_on_i.y());
+TEST_CASE("silo fill: a relaxed small filling (48 ellipses) is in static equilibrium", "[md][slow]") {
+  SECTION("every particle stays inside the silo and the KE thresholds are met") {
+    const SiloFill& f = relaxed_small_filling();
+    const FillProgress& p = f.progress();
+    CHECK(p.phase == FillPhase::done);
+    CHECK(p.relaxed);
+    CHECK(p.dropped == 48);
+    CHECK(p.timeouts == 0);
+    CHECK(p.kinetic_energy / 48 < small_fill().relax_ke_per_particle);
+    const Particles& q = f.system().particles();
+    REQUIRE(q.size() == 48);
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      CHECK(std::abs(q.x[i]) < 0.04);
+      CHECK(q.y[i] > 0);
     }
-    for (const auto& c : snap.walls) add(snap.centre[c.i].y(), c.point.y(), c.force_on_particle.y());
-    bound /= 2 * m.half_width * (s.y_hi - s.y_lo);
-    INFO("slab x = " << s.depth_mid << ": cut " << s.sigma_cut_mean << ", Love-Weber " << s.sigma_love_weber
-                     << ", face bound " << bound);
-    CHECK(std::abs(s.sigma_love_weber - s.sigma_cut_mean) <= bound * (1 + 1e-12) + 1e-12);
-    CHECK(s.sigma_cut_mean > 0);
-  }
+    }
+  SECTION("wall shear on both walls plus floor load equals the weight to 1e-3") {
+    const Measurement m = measure(make_snapshot(relaxed_small_filling().system()));
+    INFO("walls " << (m.wall_shear_left + m.wall_shear_right) / m.total_weight << " W, floor " << m.floor_load / m.total_weight
+                  << " W, residual " << m.balance_relative);
+    CHECK(std::abs(m.balance_relative) < 1e-3);
+    CHECK(m.packing_fraction > 0.5);
+    CHECK(m.packing_fraction < 0.95);
+    CHECK(m.coordination_number > 2.0);
+    }
+  SECTION("the cut stress equals weight above minus wall shear above within the net-force bound") {
+    const System& sys = relaxed_small_filling().system();
+    const PileSnapshot snap = make_snapshot(sys);
+    const Measurement m = measure(snap);
+    // The part above a cut is in equilibrium up to the net forces F_i of its particles:
+    // |2R sigma_v(y) - (W_above - G_above)| <= sum_i |F_i| (all particles: a bound for every cut).
+    const Particles& p = sys.particles();
+    double residual_bound = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) residual_bound += std::hypot(p.fx[i], p.fy[i]);
+    residual_bound += 1e-12 * m.total_weight;  // round-off of the sums
+    REQUIRE(!m.sections.empty());
+    for (const auto& sec : m.sections) {
+      double above = 0;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.y[i] > sec.height) above += p.mass[i] * sys.material().gravity;
+      for (const auto& w : snap.walls)
+        if (w.wall != Boundary::floor && w.point.y() > sec.height) above -= w.force_on_particle.y();
+      INFO("y = " << sec.height << ": 2R sigma_v = " << 2 * m.half_width * sec.sigma_v << ", W - G above = " << above);
+      CHECK(std::abs(2 * m.half_width * sec.sigma_v - above) <= residual_bound);
+    }
+    CHECK(residual_bound < 1e-3 * m.total_weight);
+    }
+  SECTION("Love-Weber slab averages agree with the cut stress up to the face-crossing branches") {
+    MeasureOptions opt;
+    opt.love_weber_slab = 1.0;
+    const PileSnapshot snap = make_snapshot(relaxed_small_filling().system());
+    const Measurement m = measure(snap, opt);
+    REQUIRE(m.slabs.size() >= 2);
+    // The two averages differ only by the parts of the branch segments (centre -> contact point) that
+    // cross a slab face: |LW - cut| <= (1/(2R h)) sum over crossing segments |f_y| |c_y - p_y|.
+    for (const auto& s : m.slabs) {
+      double bound = 0;
+      auto add = [&](double py, double cy, double fy) {
+        for (double face : {s.y_lo, s.y_hi})
+          if ((py - face) * (cy - face) < 0) bound += std::abs(fy) * std::abs(cy - py);
+      };
+      for (const auto& c : snap.pairs) {
+        add(snap.centre[c.i].y(), c.point.y(), c.force_on_i.y());
+        add(snap.centre[c.j].y(), c.point.y(), -c.force_on_i.y());
+      }
+      for (const auto& c : snap.walls) add(snap.centre[c.i].y(), c.point.y(), c.force_on_particle.y());
+      bound /= 2 * m.half_width * (s.y_hi - s.y_lo);
+      INFO("slab x = " << s.depth_mid << ": cut " << s.sigma_cut_mean << ", Love-Weber " << s.sigma_love_weber
+                       << ", face bound " << bound);
+      CHECK(std::abs(s.sigma_love_weber - s.sigma_cut_mean) <= bound * (1 + 1e-12) + 1e-12);
+      CHECK(s.sigma_cut_mean > 0);
+    }
+    }
 }
 
 TEST_CASE("silo fill: an interrupted and resumed filling ends bit-identical to an uninterrupted one", "[md][slow]") {

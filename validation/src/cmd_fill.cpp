@@ -108,7 +108,7 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
         last_print = now;
         // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2).
         const double n = double(p.dropped), N = double(fill_opt.particles), n0 = double(dropped0);
-        const double eta = p.phase == md::FillPhase::dropping && n > n0 ? now * (N * N - n * n) / (n * n - n0 * n0) : 0;
+        const double eta = n > n0 ? now * (N * N - n * n) / (n * n - n0 * n0) : -1;  // -1: unknown yet
         const char* phase = p.phase == md::FillPhase::dropping ? "filling" : p.phase == md::FillPhase::relaxing ? "relaxing" : "done";
         std::fprintf(stderr, "\r%-8s dropped %llu/%llu  t_sim %.3f s  KE %.3e J  max KE_i %.2e J  mean F_i/mg %.1e  wall %s  left %s   ",
                      phase, (unsigned long long)p.dropped, (unsigned long long)fill_opt.particles, p.time,
