@@ -49,6 +49,8 @@ void SiloFillOptions::validate() const {
           "a finite value > 0 and <= check_interval [s]");
   require(pos(relax_ke_per_particle), "relax_ke_per_particle", relax_ke_per_particle, "a finite value > 0 [J]");
   require(pos(relax_ke_max), "relax_ke_max", relax_ke_max, "a finite value > 0 [J]");
+  require(pos(relax_force_ratio), "relax_force_ratio", relax_force_ratio, "a finite value > 0");
+  require(relax_quiet_checks >= 1, "relax_quiet_checks", double(relax_quiet_checks), "at least 1");
   require(nonneg(relax_min_time), "relax_min_time", relax_min_time, "a finite value >= 0 [s]");
   require(pos(relax_max_time) && relax_max_time >= relax_min_time, "relax_max_time", relax_max_time,
           "a finite value > 0 and >= relax_min_time [s]");
@@ -98,18 +100,25 @@ struct SiloFill::Impl {
     std::tie(a, b) = semi_axes_for_aspect(o.aspect, o.ab_product);
   }
 
-  // Per-particle kinetic energies: total and maximum; also the last particle's.
-  void kinetic(double& total, double& max, double& last) const {
+  // Per-particle kinetic energies: total and maximum; the last particle's; max |F_i| / (m_i g).
+  void kinetic(double& total, double& max, double& last, double& force_ratio, double& mean_force_ratio) const {
     const Particles& p = sys.particles();
+    const double g = sys.material().gravity;
     total = 0;
     max = 0;
     last = 0;
+    force_ratio = 0;
+    mean_force_ratio = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double e = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
       total += e;
       max = std::max(max, e);
       if (i + 1 == p.size()) last = e;
+      const double r = std::hypot(p.fx[i], p.fy[i]) / (p.mass[i] * g);
+      force_ratio = std::max(force_ratio, r);
+      mean_force_ratio += r;
     }
+    if (p.size() > 0) mean_force_ratio /= double(p.size());
   }
 
   void drop() {
@@ -148,13 +157,15 @@ struct SiloFill::Impl {
     if (prog.phase == FillPhase::done) return false;
     const double dt = prog.phase == FillPhase::dropping ? opt.fill_time_step : opt.relax_time_step;
     sys.step(steps_per_check(opt.check_interval, dt));
-    double total, max, last;
-    kinetic(total, max, last);
+    double total, max, last, force_ratio, mean_force_ratio;
+    kinetic(total, max, last, force_ratio, mean_force_ratio);
     const double n = double(std::max<std::size_t>(1, sys.size()));
     prog.time = sys.time();
     prog.steps = sys.steps();
     prog.kinetic_energy = total;
     prog.max_particle_kinetic_energy = max;
+    prog.max_force_ratio = force_ratio;
+    prog.mean_force_ratio = mean_force_ratio;
     if (prog.phase == FillPhase::dropping) {
       const double since = prog.time - prog.last_drop_time;
       bool fire = false;
@@ -172,8 +183,20 @@ struct SiloFill::Impl {
       }
     } else {
       const double since = prog.time - prog.relax_start_time;
-      const bool quiet = total / n < opt.relax_ke_per_particle && max < opt.relax_ke_max;
-      if (since >= opt.relax_min_time && quiet) {
+      const bool quiet =
+          total / n < opt.relax_ke_per_particle && max < opt.relax_ke_max && mean_force_ratio < opt.relax_force_ratio;
+      prog.quiet_checks = quiet ? prog.quiet_checks + 1 : 0;
+      if (opt.relax_quench) {
+        const Particles& q = sys.particles();
+        for (std::size_t i = 0; i < q.size(); ++i) {
+          const double power = q.fx[i] * q.vx[i] + q.fy[i] * q.vy[i] + q.torque[i] * q.omega[i];
+          if (power < 0) {
+            sys.set_velocity(i, 0, 0, 0);
+            ++prog.quenches;
+          }
+        }
+      }
+      if (since >= opt.relax_min_time && prog.quiet_checks >= opt.relax_quiet_checks) {
         prog.relaxed = true;
         prog.phase = FillPhase::done;
       } else if (since >= opt.relax_max_time) {

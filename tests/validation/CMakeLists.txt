@@ -12,3 +12,4 @@ janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS
 janssen_add_catch_test(test_cmd_estimate
   SOURCES test_cmd_estimate.cpp
   LIBS janssen_cli nlohmann_json::nlohmann_json LABELS estimation)
+janssen_add_catch_test(test_fill_measure SOURCES test_fill_measure.cpp LIBS janssen_cli LABELS validation)
