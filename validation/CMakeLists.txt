@@ -32,7 +32,12 @@ string(APPEND _scenes_text "};\n}  // namespace janssen::cli::generated\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenes.hpp CONTENT "${_scenes_text}" @ONLY)
 # `janssen pipeline`
 target_sources(janssen_cli PRIVATE
+  src/cmd_pipeline.cpp
+  src/pipeline_stages.cpp
 )
+target_link_libraries(janssen_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(janssen_cli PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(PROGRAMS report/make_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/janssen)
 target_include_directories(janssen_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(janssen_cli PUBLIC janssen::core janssen::estimation janssen::md CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 janssen_warnings(janssen_cli)

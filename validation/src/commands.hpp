@@ -6,6 +6,7 @@
 
 namespace janssen::cli {
 
+void add_pipeline_command(CLI::App& app);
 void register_fill(CLI::App& app);     // janssen fill (cmd_fill.cpp)
 void register_measure(CLI::App& app);  // janssen measure (cmd_measure.cpp)
 

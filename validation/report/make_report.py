@@ -1,0 +1,342 @@
+#!/usr/bin/python3
+"""Figures and report of one pipeline run (docs/pipeline.md).
+
+Reads the plot-ready files that `janssen pipeline` writes into DIR (all lengths and stresses
+dimensionless: x = depth / R, S = sigma_v / (R gamma), forces / (R^2 gamma)):
+  filling.json, estimates.json, particles.csv, forces.csv, wall.csv, section.csv,
+  moving_averages.csv, predictions.csv, stages.json
+and writes DIR/report.md, DIR/report.html (self-contained, figures inlined) and DIR/fig*.png.
+If matplotlib cannot be imported the report says so and is still written.
+
+usage: make_report.py DIR
+"""
+import base64
+import csv
+import html
+import json
+import math
+import os
+import sys
+
+# The paper's Tables 2 and 3 (kappa_K, I_K, mu_m, mu_I by eccentricity e = a/b).
+PAPER = {
+    1.21: (0.90, 0.25, 0.330, 0.425),
+    2.25: (0.70, 0.15, 0.412, 0.528),
+    3.00: (0.80, 0.18, 0.458, 0.534),
+    4.00: (0.86, 0.71, 0.521, 0.625),
+}
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def column(rows, name, cast=float):
+    return [cast(r[name]) for r in rows]
+
+
+def fmt(v, digits=4):
+    if v is None:
+        return "-"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    if not math.isfinite(v):
+        return str(v)
+    return f"{v:.{digits}g}"
+
+
+def gamma_cdf(x, shape, rate):
+    """Regularized lower incomplete gamma P(shape, rate x) by series / continued fraction."""
+    z = rate * x
+    if z <= 0:
+        return 0.0
+    if z < shape + 1:
+        term = total = 1.0 / shape
+        n = shape
+        for _ in range(10000):
+            n += 1
+            term *= z / n
+            total += term
+            if abs(term) < abs(total) * 1e-15:
+                break
+        return total * math.exp(-z + shape * math.log(z) - math.lgamma(shape))
+    # Lentz continued fraction for Q.
+    b = z + 1 - shape
+    c = 1e300
+    d = 1 / b
+    h = d
+    for i in range(1, 10000):
+        an = -i * (i - shape)
+        b += 2
+        d = an * d + b
+        d = 1e-300 if abs(d) < 1e-300 else d
+        c = b + an / c
+        c = 1e-300 if abs(c) < 1e-300 else c
+        d = 1 / d
+        delta = d * c
+        h *= delta
+        if abs(delta - 1) < 1e-15:
+            break
+    return 1 - math.exp(-z + shape * math.log(z) - math.lgamma(shape)) * h
+
+
+class Report:
+    def __init__(self, out_dir):
+        self.dir = out_dir
+        self.md = []
+        self.html = []
+
+    def heading(self, text, level=2):
+        self.md.append("#" * level + " " + text + "\n")
+        self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
+
+    def para(self, text):
+        self.md.append(text + "\n")
+        self.html.append(f"<p>{html.escape(text)}</p>")
+
+    def code(self, text):
+        self.md.append("```\n" + text + "\n```\n")
+        self.html.append(f"<pre>{html.escape(text)}</pre>")
+
+    def table(self, header, rows):
+        self.md.append("| " + " | ".join(header) + " |")
+        self.md.append("|" + "---|" * len(header))
+        for r in rows:
+            self.md.append("| " + " | ".join(str(c) for c in r) + " |")
+        self.md.append("")
+        cells = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>" for r in rows)
+        self.html.append(f"<table><tr>{cells}</tr>{body}</table>")
+
+    def figure(self, name, caption):
+        path = os.path.join(self.dir, name)
+        self.md.append(f"![{caption}]({name})\n")
+        with open(path, "rb") as f:
+            data = base64.b64encode(f.read()).decode()
+        self.html.append(f'<figure><img src="data:image/png;base64,{data}" alt="{html.escape(caption)}">'
+                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+    def write(self, title):
+        md_text = "# " + title + "\n\n" + "\n".join(self.md)
+        style = ("body{font-family:sans-serif;max-width:60em;margin:auto}table{border-collapse:collapse}"
+                 "td,th{border:1px solid #999;padding:2px 6px;text-align:right}img{max-width:100%}")
+        html_text = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+                     f"<style>{style}</style></head><body><h1>{html.escape(title)}</h1>" + "\n".join(self.html) +
+                     "</body></html>\n")
+        for name, text in (("report.md", md_text), ("report.html", html_text)):
+            tmp = os.path.join(self.dir, name + ".tmp")
+            with open(tmp, "w") as f:
+                f.write(text)
+            os.replace(tmp, os.path.join(self.dir, name))
+
+
+def make_figures(d, est, fill):
+    """Writes the PNG figures; returns a list of (file, caption)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Ellipse
+    from matplotlib.collections import LineCollection, PatchCollection
+
+    figs = []
+    parts = read_csv(os.path.join(d, "particles.csv"))
+    xs, ys = column(parts, "x"), column(parts, "y")
+    height = max(ys) + 1 if ys else 1
+    # Fig 1: the filling with true shapes.
+    fig, ax = plt.subplots(figsize=(4, max(4, 4 * height / 2.2)))
+    patches = [Ellipse((float(p["x"]), float(p["y"])), 2 * float(p["a"]), 2 * float(p["b"]),
+                       angle=math.degrees(float(p["angle"]))) for p in parts]
+    ax.add_collection(PatchCollection(patches, facecolor="#c9d6e8", edgecolor="#334", linewidth=0.3))
+    ax.axvline(-1, color="k")
+    ax.axvline(1, color="k")
+    ax.axhline(0, color="k")
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_ylim(-0.1, height)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / R")
+    ax.set_ylabel("height / R")
+    ax.set_title(f"Fig 1: the filling ({len(parts)} particles)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig1_filling.png"), dpi=130)
+    plt.close(fig)
+    figs.append(("fig1_filling.png", "Fig 1: the filling, every particle with its shape and orientation (lengths / R)."))
+
+    # Force network.
+    forces = read_csv(os.path.join(d, "forces.csv"))
+    if forces:
+        fmax = max(float(r["force"]) for r in forces) or 1.0
+        segs = [((float(r["x1"]), float(r["y1"])), (float(r["x2"]), float(r["y2"]))) for r in forces]
+        widths = [3.0 * float(r["force"]) / fmax for r in forces]
+        fig, ax = plt.subplots(figsize=(4, max(4, 4 * height / 2.2)))
+        ax.add_collection(LineCollection(segs, linewidths=widths, colors="k"))
+        ax.set_xlim(-1.1, 1.1)
+        ax.set_ylim(-0.1, height)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x / R")
+        ax.set_ylabel("height / R")
+        ax.set_title("Force network (line width ~ contact force)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "fig_force_network.png"), dpi=130)
+        plt.close(fig)
+        figs.append(("fig_force_network.png", "Force network: contact forces drawn between the touching centres, line width proportional to the force."))
+
+    ma = read_csv(os.path.join(d, "moving_averages.csv"))
+    by_h = {}
+    for r in ma:
+        by_h.setdefault(round(float(r["h"]), 6), []).append(r)
+    kK, IK = est.get("kappa_K"), est.get("I_K")
+
+    # Fig 2: empirical distribution functions of K_h against fitted gamma CDFs.
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for shift, h in zip((0.0, 0.5, 1.0), (0.2, 0.5, 0.8)):
+        rows = by_h.get(round(h, 6))
+        if not rows:
+            continue
+        k = sorted(float(r["K"]) for r in rows if math.isfinite(float(r["K"])))
+        if not k:
+            continue
+        n = len(k)
+        ax.step([v + shift for v in k], [(i + 1) / n for i in range(n)], where="post", label=f"K_h, h = {h}")
+        if kK and IK and kK > 0 and IK > 0:
+            shape, rate = h * kK * kK / IK, h * kK / IK
+            grid = [k[-1] * 1.3 * i / 200 for i in range(201)]
+            ax.plot([g + shift for g in grid], [gamma_cdf(g, shape, rate) for g in grid], "--", color="gray")
+    ax.set_xlabel("K_h (h = 0.5 shifted by 0.5, h = 0.8 by 1.0)")
+    ax.set_ylabel("distribution function")
+    ax.set_title("Fig 2: K_h against the gamma model (dashed)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig2_K_distribution.png"), dpi=130)
+    plt.close(fig)
+    figs.append(("fig2_K_distribution.png", "Fig 2: empirical distribution functions of K_h for h = 0.2, 0.5, 0.8 against the gamma distribution functions with the estimated kappa_K, I_K."))
+
+    sec = read_csv(os.path.join(d, "section.csv"))
+    h05 = by_h.get(0.5, [])
+    pred = read_csv(os.path.join(d, "predictions.csv"))
+    px = column(pred, "x")
+
+    # Fig 3: S(x) and the moving-average normal wall stress K S (h = 0.5).
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(column(sec, "x"), column(sec, "S"), label="S(x), cross-section average")
+    if h05:
+        ax.plot(column(h05, "x"), column(h05, "normal"), label="K S, wall normal stress, h = 0.5")
+    ax.set_xlabel("depth x / R")
+    ax.set_ylabel("stress / (R gamma)")
+    ax.set_title("Fig 3: vertical and wall normal stress")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig3_stresses.png"), dpi=130)
+    plt.close(fig)
+    figs.append(("fig3_stresses.png", "Fig 3: S(x) and the moving-average normal wall stress K S (h = 0.5) against depth."))
+
+    # Figs 4-7: data with the model's mean and mean +- one standard deviation.
+    panels = [
+        ("fig4_S.png", "Fig 4: S(x)", column(sec, "x"), column(sec, "S"), "S"),
+        ("fig5_KS.png", "Fig 5: K S (h = 0.5)", column(h05, "x"), column(h05, "normal"), "KS"),
+        ("fig6_K.png", "Fig 6: K(x) (h = 0.5)", column(h05, "x"), column(h05, "K"), "K"),
+        ("fig7_mu.png", "Fig 7: mu(x) (h = 0.5)", column(h05, "x"), column(h05, "mu"), "mu"),
+    ]
+    for name, title, dx, dy, key in panels:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(dx, dy, color="C0", label="filling")
+        mean = column(pred, key + "_mean")
+        ax.plot(px, mean, color="C3", label="model mean")
+        if key + "_sd" in pred[0]:
+            sd = column(pred, key + "_sd")
+            ax.plot(px, [m + s for m, s in zip(mean, sd)], "--", color="C3", label="mean +- sd")
+            ax.plot(px, [m - s for m, s in zip(mean, sd)], "--", color="C3")
+        ax.set_xlabel("depth x / R")
+        ax.set_title(title + " with the model from the four estimates")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, name), dpi=130)
+        plt.close(fig)
+        figs.append((name, title + ": the filling's curve with the model's mean and mean +- one standard deviation."))
+    return figs
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.stderr.write(__doc__)
+        return 2
+    d = sys.argv[1]
+    with open(os.path.join(d, "filling.json")) as f:
+        fill = json.load(f)
+    with open(os.path.join(d, "estimates.json")) as f:
+        est = json.load(f)
+    stages = {}
+    if os.path.exists(os.path.join(d, "stages.json")):
+        with open(os.path.join(d, "stages.json")) as f:
+            stages = json.load(f)
+
+    r = Report(d)
+    r.heading("Scene and provenance")
+    r.table(["item", "value"], [[k, fmt(fill[k])] for k in fill.get("provenance_keys", []) if k in fill])
+    r.heading("The filling")
+    r.table(["quantity", "value"], [[label, fmt(fill.get(k))] for k, label in (
+        ("particles", "particles"), ("aspect_ratio", "aspect ratio e = a/b"),
+        ("half_width_m", "half-width R [m]"), ("fill_height_over_R", "filling height / R"),
+        ("packing_fraction", "packing fraction"), ("weight_density", "weight density gamma [N/m^3 per unit thickness]"),
+        ("coordination_number", "coordination number"), ("wall_share", "share of weight carried by the walls"),
+        ("floor_share", "share of weight carried by the floor"), ("balance_error", "static balance relative error"))
+        if k in fill])
+
+    r.heading("Estimates")
+    e = fill.get("aspect_ratio")
+    paper = None
+    if e is not None:
+        for pe, vals in PAPER.items():
+            if abs(pe - e) < 5e-3:
+                paper = dict(zip(("kappa_K", "I_K", "mu_m", "mu_I"), vals))
+                paper["kappa"] = paper["kappa_K"] * paper["mu_m"]
+                paper["intensity"] = paper["I_K"] * paper["mu_I"] ** 2
+                paper["lambda"] = paper["kappa"] / paper["intensity"]
+                paper["alpha"] = 1 / (paper["lambda"] * paper["kappa"] * math.log1p(1 / paper["lambda"]))
+    rows = []
+    for k in ("kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda"):
+        rows.append([k, fmt(est.get(k)), fmt(est.get(k + "_se")), fmt(paper.get(k)) if paper else "-"])
+    r.table(["parameter", "estimate", "standard error", f"paper (e = {e})" if paper else "paper"], rows)
+    if not paper:
+        r.para("The paper has no Table 2/3 values for this eccentricity (it reports e = 1.21, 2.25, 3.00, 4.00).")
+    status = est.get("status") or est.get("termination")
+    if status:
+        r.para(f"Estimation status: {status}. {est.get('message', '')}")
+
+    scan = est.get("window_scan")
+    if isinstance(scan, list) and scan:
+        keys = list(scan[0].keys())
+        r.heading("Window scan")
+        r.table(keys, [[fmt(row.get(k)) for k in keys] for row in scan])
+    gof = est.get("goodness_of_fit")
+    if isinstance(gof, list) and gof:
+        keys = list(gof[0].keys())
+        r.heading("Goodness of fit of the gamma assumption")
+        r.table(keys, [[fmt(row.get(k)) for k in keys] for row in gof])
+
+    r.heading("Figures")
+    try:
+        figs = make_figures(d, est, fill)
+        for name, caption in figs:
+            r.figure(name, caption)
+    except ImportError as exc:
+        r.para(f"Figures were not drawn: matplotlib could not be imported ({exc}). Install python3-matplotlib.")
+
+    if stages:
+        r.heading("Stage timings")
+        r.table(["stage", "status", "seconds"],
+                [[s, v.get("status", ""), fmt(v.get("seconds"), 3)] for s, v in stages.get("stages", {}).items()])
+        if stages.get("command"):
+            r.heading("Reproduce this run", 3)
+            r.code(stages["command"])
+    r.write(f"Stochastic Janssen pipeline: {fill.get('scene', '?')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,358 @@
+// `janssen pipeline --scene NAME|file.toml|paper-all --out DIR [--threads T] [--force]`
+// Fill -> measure -> estimate -> predict -> report (docs/pipeline.md). Every stage is resumable:
+// it is skipped when its outputs exist and its fingerprint (program version, parameters, input file
+// contents) matches the record in DIR/stages.json. The fill and measure stages run this program's own
+// `janssen fill` and `janssen measure` subcommands as child processes (so an interrupted fill resumes
+// from its checkpoint with `--resume`); the other stages run in process.
+#include <sys/wait.h>
+#include <spawn.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "janssen/estimation/moving_average.hpp"
+#include "janssen/md/measure.hpp"
+#include "janssen/md/state_io.hpp"
+#include "janssen/moments.hpp"
+#include "janssen/noise_parameters.hpp"
+#include "janssen_version.hpp"
+#include "pipeline_stages.hpp"
+#include "scene.hpp"
+
+extern char** environ;
+
+namespace janssen::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PipelineArgs {
+  std::string scene, out;
+  int threads = 1;
+  bool force = false;
+  double checkpoint_every = 30;
+};
+
+// The running executable (for child stages).
+std::string self_executable() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the janssen executable (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+std::string shell_quote(const std::string& s) {
+  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,") == std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs argv as a child process with inherited stdio; throws if it fails.
+void run_child(const std::vector<std::string>& argv) {
+  std::vector<char*> cargv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, cargv.data(), environ) != 0)
+    throw std::runtime_error("cannot start " + argv[0]);
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("waiting for " + argv[0] + " failed");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string cmd;
+    for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + shell_quote(a);
+    throw std::runtime_error("stage command failed (" +
+                             (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                                : "signal " + std::to_string(WTERMSIG(status))) +
+                             "): " + cmd);
+  }
+}
+
+void write_text(const fs::path& path, const std::function<void(std::ostream&)>& body) {
+  write_file_atomically(path, true, body);
+}
+
+// Plot-ready files of the filling: particles.csv, forces.csv (lengths / R, forces / (R^2 gamma)),
+// filling.json (the scalars of the report).
+void export_filling(const fs::path& dir, const Scene& scene, const std::string& command) {
+  const md::FillingRecord rec = md::read_filling((dir / "filling.h5").string());
+  const md::ProfilesRecord prof = md::read_profiles((dir / "profiles.h5").string());
+  const md::Measurement& m = prof.measurement;
+  const double R = m.half_width, force_scale = R * R * m.gamma;
+  const auto& p = rec.state.particles;
+  write_text(dir / "particles.csv", [&](std::ostream& os) {
+    os << "x,y,a,b,angle\n";
+    for (std::size_t i = 0; i < p.size(); ++i)
+      os << format_double(p.x[i] / R) << ',' << format_double(p.y[i] / R) << ',' << format_double(p.a[i] / R) << ','
+         << format_double(p.b[i] / R) << ',' << format_double(p.angle[i]) << '\n';
+  });
+
+  md::Options engine = scene.engine;
+  engine.time_step = rec.fill.relax_time_step;
+  engine.allow_unstable_time_step = true;  // no step is taken: forces at the stored state
+  const md::System sys(rec.state, rec.material, engine, md::silo_walls(rec.fill.half_width));
+  write_text(dir / "forces.csv", [&](std::ostream& os) {
+    os << "x1,y1,x2,y2,force,kind\n";
+    for (const md::Contact& c : sys.contacts()) {
+      const double f = std::hypot(c.fx, c.fy) / force_scale;
+      const double x2 = c.kind == md::ContactKind::particle_particle ? p.x[c.j] : c.cx;
+      const double y2 = c.kind == md::ContactKind::particle_particle ? p.y[c.j] : c.cy;
+      os << format_double(p.x[c.i] / R) << ',' << format_double(p.y[c.i] / R) << ',' << format_double(x2 / R) << ','
+         << format_double(y2 / R) << ',' << format_double(f) << ','
+         << (c.kind == md::ContactKind::particle_particle ? "pair" : "wall") << '\n';
+    }
+  });
+
+  nlohmann::json j;
+  j["scene"] = scene.name;
+  j["description"] = scene.description;
+  j["particles"] = m.particles;
+  j["aspect_ratio"] = rec.fill.aspect;
+  j["half_width_m"] = R;
+  j["fill_height_over_R"] = m.top_height / R;
+  j["packing_fraction"] = m.packing_fraction;
+  j["weight_density"] = m.gamma;
+  j["coordination_number"] = m.coordination_number;
+  j["wall_share"] = (m.wall_shear_left + m.wall_shear_right) / m.total_weight;
+  j["floor_share"] = m.floor_load / m.total_weight;
+  j["balance_error"] = m.balance_relative;
+  j["kinetic_energy_J"] = m.kinetic_energy;
+  j["relaxed"] = rec.progress.relaxed;
+  j["simulated_time_s"] = rec.progress.time;
+  j["seed"] = rec.provenance.seed;
+  j["threads"] = rec.provenance.threads;
+  j["fill_wall_time_s"] = rec.provenance.wall_time_seconds;
+  j["program_version"] = rec.provenance.program_version;
+  j["created_utc"] = rec.provenance.created_utc;
+  j["command"] = command;
+  j["provenance_keys"] = {"scene", "description", "program_version", "created_utc", "seed", "threads",
+                          "fill_wall_time_s", "simulated_time_s", "relaxed", "command"};
+  write_text(dir / "filling.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+}
+
+
+// The estimation's input from profiles.h5 (already dimensionless).
+void load_profiles(const fs::path& dir, estimation::WallContacts& wall, estimation::CrossSections& sections) {
+  const md::ProfilesRecord prof = md::read_profiles((dir / "profiles.h5").string());
+  for (const auto& w : prof.dimensionless.wall)
+    wall.add(w.x, w.right ? estimation::Side::right : estimation::Side::left, w.normal, w.shear);
+  for (const auto& s : prof.dimensionless.sections) sections.add(s.x, s.S);
+}
+
+// Moving averages for the figures: windows.csv (non-overlapping windows, h = 0.2, 0.5, 0.8: the
+// independent samples of Fig 2) and curves.csv (h = 0.5, windows every h/20: Figs 3-7).
+void export_moving_averages(const fs::path& dir) {
+  estimation::WallContacts wall;
+  estimation::CrossSections sections;
+  load_profiles(dir, wall, sections);
+  auto write_series = [](std::ostream& os, const estimation::WindowSeries& w) {
+    for (std::size_t i = 0; i < w.size(); ++i)
+      os << format_double(w.h) << ',' << format_double(w.x_center(i)) << ',' << format_double(w.normal[i]) << ','
+         << format_double(w.shear[i]) << ',' << format_double(w.S[i]) << ',' << format_double(w.K[i]) << ','
+         << (w.mu_defined[i] ? format_double(w.mu[i]) : std::string("nan")) << '\n';
+  };
+  const char* header = "h,x,normal,shear,S,K,mu\n";
+  write_text(dir / "windows.csv", [&](std::ostream& os) {
+    os << header;
+    for (double h : {0.2, 0.5, 0.8}) write_series(os, estimation::moving_averages(wall, sections, h));
+  });
+  estimation::MovingAverageOptions smooth;
+  smooth.step_fraction = 0.05;
+  write_text(dir / "curves.csv", [&](std::ostream& os) {
+    os << header;
+    write_series(os, estimation::moving_averages(wall, sections, 0.5, smooth));
+  });
+}
+
+
+// The report script: $JANSSEN_REPORT_SCRIPT, else the installed copy beside the executable
+// (PREFIX/share/janssen/make_report.py), else the source tree's.
+fs::path report_script() {
+  if (const char* env = std::getenv("JANSSEN_REPORT_SCRIPT")) return env;
+  std::error_code ec;
+  const fs::path installed = fs::path(self_executable()).parent_path() / ".." / "share" / "janssen" / "make_report.py";
+  if (fs::exists(installed, ec)) return installed;
+  return fs::path(JANSSEN_SOURCE_DIR) / "validation" / "report" / "make_report.py";
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+double json_number(const nlohmann::json& j, const std::string& key, const fs::path& path) {
+  if (!j.contains(key) || !j[key].is_number())
+    throw std::runtime_error(path.string() + ": key " + key + " is missing or not a number");
+  return j[key].get<double>();
+}
+
+// The model's mean and mean +- sd functions from the four estimates (paper Figs 4-7), on 200 depths
+// spanning the sections. G = mu K: for the window mean of K S over [x - h/2, x + h/2] the
+// moments of (1/h) int G S are divided by mu_m (mean) and mu_I^2 (variance) (paper section 3);
+// K_h ~ Gamma(shape h kappa_K^2 / I_K, rate h kappa_K / I_K): mean kappa_K, sd sqrt(I_K / h).
+void write_predictions(const fs::path& dir) {
+  const fs::path path = dir / "estimates.json";
+  const nlohmann::json est = read_json(path);
+  const double kappa_K = json_number(est, "kappa_K", path), I_K = json_number(est, "I_K", path);
+  const double mu_m = json_number(est, "mu_m", path), mu_I = json_number(est, "mu_I", path);
+  const NoiseParameters p = NoiseParameters::from_paper(kappa_K, I_K, mu_m, mu_I);
+  estimation::WallContacts wall;
+  estimation::CrossSections sections;
+  load_profiles(dir, wall, sections);
+  const double x_max = sections.x.back(), h = 0.5;
+  write_text(dir / "predictions.csv", [&](std::ostream& os) {
+    os << "x,S_mean,S_sd,KS_mean,KS_sd,K_mean,K_sd,mu_mean\n";
+    for (int i = 1; i <= 200; ++i) {
+      const double x = x_max * i / 200.0;
+      os << format_double(x) << ',' << format_double(mean(p, x)) << ',' << format_double(std::sqrt(variance(p, x)));
+      if (x - h / 2 > 0) {
+        os << ',' << format_double(window_mean(p, x - h / 2, h) / mu_m) << ','
+           << format_double(std::sqrt(window_variance(p, x - h / 2, h)) / mu_I);
+      } else {
+        os << ",nan,nan";
+      }
+      os << ',' << format_double(kappa_K) << ',' << format_double(std::sqrt(I_K / h)) << ',' << format_double(mu_m)
+         << '\n';
+    }
+  });
+}
+
+void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& scene_arg) {
+  const Scene scene = load_scene(scene_arg);
+  fs::create_directories(dir);
+  const std::string exe = self_executable();
+  const std::string version = std::string("janssen ") + JANSSEN_VERSION;
+  std::string command = "janssen pipeline --scene " + shell_quote(scene_arg) + " --out " + shell_quote(dir.string()) +
+                        " --threads " + std::to_string(args.threads);
+  StageRunner stages(dir, args.force, [&](const std::string& line) { std::cout << "[" << scene.name << "] " << line << "\n" << std::flush; });
+  stages.set_command(command);
+  const fs::path filling = dir / "filling.h5", profiles = dir / "profiles.h5";
+  const fs::path estimates = dir / "estimates.json";
+
+  // fill: the thread count changes only the rounding of the force sums, so it is not part of the
+  // fingerprint; an interrupted fill leaves DIR/filling.h5.checkpoint and is resumed from it.
+  stages.run("fill", Fingerprint().add(version).add(scene.text).hex(), {filling}, [&] {
+    const fs::path checkpoint = filling.string() + ".checkpoint";
+    bool resume = false;
+    if (fs::exists(checkpoint) && !args.force) {
+      try {
+        resume = md::read_filling(checkpoint.string()).scene_text == scene.text;
+      } catch (const std::exception&) {
+        resume = false;  // unreadable checkpoint: start over
+      }
+    }
+    if (resume) std::cout << "[" << scene.name << "] stage fill: resuming from " << checkpoint.string() << "\n";
+    std::vector<std::string> argv = {exe, "fill", "--scene", scene_arg, "--out", filling.string(), "--threads",
+                                     std::to_string(args.threads), "--checkpoint-every",
+                                     format_double(args.checkpoint_every), "--force"};
+    if (resume) argv.push_back("--resume");
+    run_child(argv);
+  });
+
+  stages.run("measure", Fingerprint().add(version).add_file(filling).hex(),
+             {profiles, dir / "wall.csv", dir / "section.csv", dir / "particles.csv", dir / "forces.csv",
+              dir / "filling.json"},
+             [&] {
+               run_child({exe, "measure", filling.string(), "--out", profiles.string(), "--csv-dir", dir.string(),
+                          "--force"});
+               export_filling(dir, scene, command);
+             });
+
+  stages.run("estimate", Fingerprint().add(version).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
+             {estimates, dir / "windows.csv", dir / "curves.csv"}, [&] {
+               run_child({exe, "estimate", "--wall-csv", (dir / "wall.csv").string(), "--section-csv",
+                          (dir / "section.csv").string(), "--json", estimates.string(), "--force"});
+               export_moving_averages(dir);
+             });
+
+  stages.run("predict", Fingerprint().add(version).add_file(estimates).add_file(dir / "section.csv").hex(),
+             {dir / "predictions.csv"}, [&] { write_predictions(dir); });
+
+  stages.run("report",
+             Fingerprint().add(version).add_file(estimates).add_file(dir / "filling.json")
+                 .add_file(dir / "predictions.csv").add_file(dir / "curves.csv").add_file(report_script()).hex(),
+             {dir / "report.md", dir / "report.html"},
+             [&] { run_child({"/usr/bin/python3", report_script().string(), dir.string()}); });
+  std::cout << "[" << scene.name << "] report: " << (dir / "report.md").string() << "\n";
+}
+
+// The six paper scenes into DIR/<scene>/, then DIR/comparison.md: our estimates beside the
+// paper's Tables 2 and 3 (which report e = 1.21, 2.25, 3.00, 4.00).
+void run_paper_all(const PipelineArgs& args) {
+  struct PaperRow {
+    const char* scene;
+    double e, kappa_K, I_K, mu_m, mu_I;  // NaN: not in the paper
+  };
+  const double na = std::nan("");
+  const PaperRow rows[] = {{"paper-e1.00", 1.00, na, na, na, na},       {"paper-e1.04", 1.04, na, na, na, na},
+                           {"paper-e1.21", 1.21, 0.90, 0.25, 0.330, 0.425}, {"paper-e2.25", 2.25, 0.70, 0.15, 0.412, 0.528},
+                           {"paper-e3.00", 3.00, 0.80, 0.18, 0.458, 0.534}, {"paper-e4.00", 4.00, 0.86, 0.71, 0.521, 0.625}};
+  for (const auto& r : rows) run_one(args, fs::path(args.out) / r.scene, r.scene);
+  auto cell = [](double v, double se) {
+    if (!std::isfinite(v)) return std::string("-");
+    return std::isfinite(se) ? fmt::format("{:.4g} ± {:.2g}", v, se) : fmt::format("{:.4g}", v);
+  };
+  write_text(fs::path(args.out) / "comparison.md", [&](std::ostream& os) {
+    os << "# The six paper scenes: estimates beside the paper's Tables 2 and 3\n\n"
+       << "Each cell: ours (± standard error) / paper. Produced by `janssen pipeline --scene paper-all --out "
+       << args.out << "`.\n\n| e | kappa_K | I_K | mu_m | mu_I | alpha |\n|---|---|---|---|---|---|\n";
+    for (const auto& r : rows) {
+      const fs::path path = fs::path(args.out) / r.scene / "estimates.json";
+      const nlohmann::json est = read_json(path);
+      auto ours = [&](const char* key) {
+        const std::string se = std::string(key) + "_se";
+        return cell(json_number(est, key, path), est.contains(se) && est[se].is_number() ? est[se].get<double>() : na);
+      };
+      double paper_alpha = na;
+      if (std::isfinite(r.kappa_K)) paper_alpha = mean_inf(NoiseParameters::from_paper(r.kappa_K, r.I_K, r.mu_m, r.mu_I));
+      os << fmt::format("| {:.2f} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} |\n", r.e, ours("kappa_K"),
+                        cell(r.kappa_K, na), ours("I_K"), cell(r.I_K, na), ours("mu_m"), cell(r.mu_m, na), ours("mu_I"),
+                        cell(r.mu_I, na), ours("alpha"), cell(paper_alpha, na));
+    }
+  });
+  std::cout << "comparison: " << (fs::path(args.out) / "comparison.md").string() << "\n";
+}
+
+}  // namespace
+
+void add_pipeline_command(CLI::App& app) {
+  auto args = std::make_shared<PipelineArgs>();
+  CLI::App* cmd = app.add_subcommand("pipeline", "fill a silo, measure it, estimate the model and write a report");
+  cmd->add_option("--scene", args->scene, "built-in scene, TOML file, or paper-all (the six paper scenes)")->required();
+  cmd->add_option("--out", args->out, "output folder")->required();
+  cmd->add_option("--threads", args->threads, "OpenMP threads of the DEM force loop (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--force", args->force, "redo every stage even when its outputs are up to date");
+  cmd->callback([args] {
+    if (args->scene == "paper-all") {
+      run_paper_all(*args);
+    } else {
+      run_one(*args, args->out, args->scene);
+    }
+  });
+}
+
+}  // namespace janssen::cli
