@@ -7,3 +7,15 @@ add_dependencies(test_cmd_moments janssen_cli_main)
 
 # fill/measure
 janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS validation)
+
+# pipeline: the tiny scene end to end (default run), the quick scene as a long validation run.
+add_test(NAME pipeline_tiny_scene_end_to_end
+  COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" | grep -q 'stage fill: up to date' && /usr/bin/python3 \"$1\" \"$2\""
+    $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny)
+set_tests_properties(pipeline_tiny_scene_end_to_end PROPERTIES LABELS "validation;pipeline" TIMEOUT 600)
+if(JANSSEN_LONG_TESTS)
+  add_test(NAME pipeline_quick_scene_end_to_end
+    COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene quick --threads 2 --out \"$2\" && /usr/bin/python3 \"$1\" \"$2\""
+      $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_quick)
+  set_tests_properties(pipeline_quick_scene_end_to_end PROPERTIES LABELS "long;pipeline" TIMEOUT 1800)
+endif()
