@@ -19,3 +19,8 @@ if(JANSSEN_LONG_TESTS)
       $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_quick)
   set_tests_properties(pipeline_quick_scene_end_to_end PROPERTIES LABELS "long;pipeline" TIMEOUT 1800)
 endif()
+
+# `janssen estimate` (the command's CSV readers, JSON writer and error messages).
+janssen_add_catch_test(test_cmd_estimate
+  SOURCES test_cmd_estimate.cpp
+  LIBS janssen_cli nlohmann_json::nlohmann_json LABELS estimation)

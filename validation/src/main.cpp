@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   janssen::cli::register_fill(app);
   janssen::cli::register_measure(app);
   janssen::cli::add_pipeline_command(app);
+  janssen::cli::register_estimate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
