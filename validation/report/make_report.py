@@ -46,6 +46,10 @@ def fmt(v, digits=4):
         return "yes" if v else "no"
     if isinstance(v, int):
         return str(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(fmt(x, digits) for x in v) + "]"
+    if not isinstance(v, float):
+        return str(v)
     if not math.isfinite(v):
         return str(v)
     return f"{v:.{digits}g}"
@@ -186,7 +190,7 @@ def make_figures(d, est, fill):
         plt.close(fig)
         figs.append(("fig_force_network.png", "Force network: contact forces drawn between the touching centres, line width proportional to the force."))
 
-    ma = read_csv(os.path.join(d, "moving_averages.csv"))
+    ma = read_csv(os.path.join(d, "windows.csv"))
     by_h = {}
     for r in ma:
         by_h.setdefault(round(float(r["h"]), 6), []).append(r)
@@ -217,7 +221,7 @@ def make_figures(d, est, fill):
     figs.append(("fig2_K_distribution.png", "Fig 2: empirical distribution functions of K_h for h = 0.2, 0.5, 0.8 against the gamma distribution functions with the estimated kappa_K, I_K."))
 
     sec = read_csv(os.path.join(d, "section.csv"))
-    h05 = by_h.get(0.5, [])
+    h05 = read_csv(os.path.join(d, "curves.csv"))
     pred = read_csv(os.path.join(d, "predictions.csv"))
     px = column(pred, "x")
 
@@ -245,12 +249,13 @@ def make_figures(d, est, fill):
     for name, title, dx, dy, key in panels:
         fig, ax = plt.subplots(figsize=(6, 4))
         ax.plot(dx, dy, color="C0", label="filling")
+        mx = column(pred, "KS_x") if key == "KS" else px
         mean = column(pred, key + "_mean")
-        ax.plot(px, mean, color="C3", label="model mean")
+        ax.plot(mx, mean, color="C3", label="model mean")
         if key + "_sd" in pred[0]:
             sd = column(pred, key + "_sd")
-            ax.plot(px, [m + s for m, s in zip(mean, sd)], "--", color="C3", label="mean +- sd")
-            ax.plot(px, [m - s for m, s in zip(mean, sd)], "--", color="C3")
+            ax.plot(mx, [m + s for m, s in zip(mean, sd)], "--", color="C3", label="mean +- sd")
+            ax.plot(mx, [m - s for m, s in zip(mean, sd)], "--", color="C3")
         ax.set_xlabel("depth x / R")
         ax.set_title(title + " with the model from the four estimates")
         ax.legend()
@@ -308,16 +313,41 @@ def main():
     if status:
         r.para(f"Estimation status: {status}. {est.get('message', '')}")
 
+    plateau = est.get("plateau", {})
     scan = est.get("window_scan")
     if isinstance(scan, list) and scan:
-        keys = list(scan[0].keys())
         r.heading("Window scan")
-        r.table(keys, [[fmt(row.get(k)) for k in keys] for row in scan])
+        r.para("Gamma maximum likelihood of the non-overlapping window averages K_h for each window length h: "
+               "shape k and rate lambda(h), kappa_K(h) = k/lambda, I_K(h) = h k/lambda^2, and the friction "
+               f"intensity ratio mu_I(h). Plateau: h in [{fmt(plateau.get('h_lo'))}, {fmt(plateau.get('h_hi'))}], "
+               f"{plateau.get('jackknife_blocks', '?')} jackknife blocks. Zeros are windows without a normal "
+               "force, left-censored at the detection limit (docs/estimation.md).")
+        cols = [("h", "h"), ("windows", "windows"), ("zeros", "zeros"), ("k", "k"), ("lambda_h", "lambda(h)"),
+                ("kappa_K", "kappa_K"), ("kappa_K_se", "se"), ("I_K", "I_K"), ("I_K_se", "se"),
+                ("mu_I", "mu_I"), ("mu_I_se", "se")]
+        r.table([c[1] for c in cols],
+                [[fmt(row.get(k)) if row.get("ok", True) else ("failed" if k == "k" else "-") for k, _ in cols]
+                 for row in scan])
     gof = est.get("goodness_of_fit")
     if isinstance(gof, list) and gof:
-        keys = list(gof[0].keys())
         r.heading("Goodness of fit of the gamma assumption")
-        r.table(keys, [[fmt(row.get(k)) for k in keys] for row in gof])
+        r.para("Kolmogorov-Smirnov and Anderson-Darling statistics of the fitted gamma law with parametric-bootstrap "
+               "p-values, and the Akaike information criterion of the gamma, exponential and lognormal laws.")
+        rows = []
+        for g in gof:
+            aic = {f.get("law"): f.get("aic") for f in g.get("fits", [])}
+            rows.append([fmt(g.get("h")), fmt(g.get("n")), fmt(g.get("censored")), fmt(g.get("ks")),
+                         fmt(g.get("ks_p_value")), fmt(g.get("ad")), fmt(g.get("ad_p_value")),
+                         fmt(aic.get("gamma")), fmt(aic.get("exponential")), fmt(aic.get("lognormal")),
+                         fmt(g.get("best_by_aic"))])
+        r.table(["h", "n", "zeros", "KS", "p", "AD", "p", "AIC gamma", "AIC exp", "AIC lognormal", "best"], rows)
+    jf = est.get("janssen_fit")
+    if isinstance(jf, dict) and jf:
+        r.heading("Janssen fit")
+        r.para(f"Least squares of alpha [1 - exp(-x/alpha)] to S(x) over x in [{fmt(jf.get('x_begin'))}, "
+               f"{fmt(jf.get('x_end'))}] ({jf.get('points')} sections): alpha = {fmt(jf.get('alpha'))}, "
+               f"residual sd {fmt(jf.get('residual_sd'))}, GSL {jf.get('gsl_status')} ({jf.get('stop_reason')}); "
+               f"deterministic Janssen kappa = 1/alpha = {fmt(jf.get('kappa_deterministic'))}.")
 
     r.heading("Figures")
     try:

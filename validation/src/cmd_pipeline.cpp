@@ -26,6 +26,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "janssen/estimation/moving_average.hpp"
+#include "janssen/estimation/predictions.hpp"
 #include "janssen/md/measure.hpp"
 #include "janssen/md/state_io.hpp"
 #include "janssen/moments.hpp"
@@ -208,34 +209,28 @@ double json_number(const nlohmann::json& j, const std::string& key, const fs::pa
   return j[key].get<double>();
 }
 
-// The model's mean and mean +- sd functions from the four estimates (paper Figs 4-7), on 200 depths
-// spanning the sections. G = mu K: for the window mean of K S over [x - h/2, x + h/2] the
-// moments of (1/h) int G S are divided by mu_m (mean) and mu_I^2 (variance) (paper section 3);
-// K_h ~ Gamma(shape h kappa_K^2 / I_K, rate h kappa_K / I_K): mean kappa_K, sd sqrt(I_K / h).
+// The model's mean and mean +- sd functions from the four estimates (paper Figs 4-7) on 200 depths
+// spanning the sections, by estimation::predict (formulas in predictions.hpp). KS_x is the centre
+// of the window [x, x + h) of the normal-stress prediction, to plot beside curves.csv.
 void write_predictions(const fs::path& dir) {
   const fs::path path = dir / "estimates.json";
   const nlohmann::json est = read_json(path);
   const double kappa_K = json_number(est, "kappa_K", path), I_K = json_number(est, "I_K", path);
   const double mu_m = json_number(est, "mu_m", path), mu_I = json_number(est, "mu_I", path);
-  const NoiseParameters p = NoiseParameters::from_paper(kappa_K, I_K, mu_m, mu_I);
   estimation::WallContacts wall;
   estimation::CrossSections sections;
   load_profiles(dir, wall, sections);
   const double x_max = sections.x.back(), h = 0.5;
+  std::vector<double> x;
+  for (int i = 1; i <= 200; ++i) x.push_back(x_max * i / 200.0);
+  const estimation::Predictions pr = estimation::predict(kappa_K, I_K, mu_m, mu_I, x, h);
   write_text(dir / "predictions.csv", [&](std::ostream& os) {
-    os << "x,S_mean,S_sd,KS_mean,KS_sd,K_mean,K_sd,mu_mean\n";
-    for (int i = 1; i <= 200; ++i) {
-      const double x = x_max * i / 200.0;
-      os << format_double(x) << ',' << format_double(mean(p, x)) << ',' << format_double(std::sqrt(variance(p, x)));
-      if (x - h / 2 > 0) {
-        os << ',' << format_double(window_mean(p, x - h / 2, h) / mu_m) << ','
-           << format_double(std::sqrt(window_variance(p, x - h / 2, h)) / mu_I);
-      } else {
-        os << ",nan,nan";
-      }
-      os << ',' << format_double(kappa_K) << ',' << format_double(std::sqrt(I_K / h)) << ',' << format_double(mu_m)
-         << '\n';
-    }
+    os << "x,S_mean,S_sd,KS_x,KS_mean,KS_sd,K_mean,K_sd,mu_mean\n";
+    for (std::size_t i = 0; i < pr.x.size(); ++i)
+      os << format_double(pr.x[i]) << ',' << format_double(pr.S_mean[i]) << ',' << format_double(pr.S_sd[i]) << ','
+         << format_double(pr.x[i] + h / 2) << ',' << format_double(pr.normal_mean[i]) << ','
+         << format_double(pr.normal_sd[i]) << ',' << format_double(pr.K_mean[i]) << ',' << format_double(pr.K_sd[i])
+         << ',' << format_double(pr.mu_m) << '\n';
   });
 }
 
@@ -280,10 +275,12 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
                export_filling(dir, scene, command);
              });
 
+  // mu_I by the paper's sd ratio: the window shear of a DEM filling can be negative (the wall pulls
+  // the material down locally), which the gamma-intensity ratio cannot take.
   stages.run("estimate", Fingerprint().add(version).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
              {estimates, dir / "windows.csv", dir / "curves.csv"}, [&] {
                run_child({exe, "estimate", "--wall-csv", (dir / "wall.csv").string(), "--section-csv",
-                          (dir / "section.csv").string(), "--json", estimates.string(), "--force"});
+                          (dir / "section.csv").string(), "--mu-I-method", "sd", "--json", estimates.string(), "--force"});
                export_moving_averages(dir);
              });
 
