@@ -53,15 +53,7 @@ case "$cmd" in
   pipeline)
     install_packages "${PACKAGES[@]}"
     configure_and_build
-    if "$BUILD_DIR/bin/janssen" pipeline --help >/dev/null 2>&1; then
-      "$BUILD_DIR/bin/janssen" pipeline --scene quick --out out/quick "$@"
-    else
-      echo "run.sh pipeline: the DEM-to-estimate pipeline (issue 7) is not built yet."
-      echo "What runs so far: the closed-form moments at the paper's e = 1.21 point (kappa = 0.297, lambda = 6.577):"
-      printf 'lambda,kappa,x,dx,h\n6.577162629757786,0.297,1,0.5,0.5\n6.577162629757786,0.297,5,0.5,0.5\n6.577162629757786,0.297,10,0.5,0.5\n6.577162629757786,0.297,20,0.5,0.5\n' \
-        > "$BUILD_DIR/paper_point.csv"
-      "$BUILD_DIR/bin/janssen" moments --input "$BUILD_DIR/paper_point.csv"
-    fi
+    "$BUILD_DIR/bin/janssen" pipeline --scene quick --out out/quick --threads "$JOBS" "$@"
     ;;
   bench)
     install_packages "${PACKAGES[@]}" lammps
