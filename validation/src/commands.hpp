@@ -6,10 +6,11 @@
 
 namespace janssen::cli {
 
-void add_moments_command(CLI::App& app);
-void register_fill(CLI::App& app);     // janssen fill (cmd_fill.cpp)
-void register_measure(CLI::App& app);  // janssen measure (cmd_measure.cpp)
-void register_simulate(CLI::App& app);  // cmd_simulate.cpp
-void register_estimate(CLI::App& app);  // cmd_estimate.cpp
+void add_moments_command(CLI::App& app);   // janssen moments (cmd_moments.cpp)
+void register_simulate(CLI::App& app);     // janssen simulate (cmd_simulate.cpp)
+void register_fill(CLI::App& app);         // janssen fill (cmd_fill.cpp)
+void register_measure(CLI::App& app);      // janssen measure (cmd_measure.cpp)
+void register_estimate(CLI::App& app);     // janssen estimate (cmd_estimate.cpp)
+void add_pipeline_command(CLI::App& app);  // janssen pipeline (cmd_pipeline.cpp)
 
 }  // namespace janssen::cli
