@@ -30,7 +30,7 @@ void WallContacts::validate() const {
                                 std::to_string(normal.size()) + ", " + std::to_string(shear.size()) + ")");
   bool left = false, right = false;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(std::isfinite(x[i]) && x[i] >= 0)) bad_entry(fn, "x", i, x[i], "a finite depth >= 0");
+    if (!std::isfinite(x[i])) bad_entry(fn, "x", i, x[i], "a finite depth");
     if (!(std::isfinite(normal[i]) && normal[i] >= 0)) bad_entry(fn, "normal", i, normal[i], "a finite force >= 0");
     if (!std::isfinite(shear[i])) bad_entry(fn, "shear", i, shear[i], "a finite force");
     (side[i] == Side::left ? left : right) = true;

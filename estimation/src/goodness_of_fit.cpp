@@ -133,9 +133,13 @@ AlternativeFit fit_lognormal(const std::vector<double>& values, double d) {
     gsl_multimin_fminimizer* mz = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
     gsl_multimin_fminimizer_set(mz, &fun, x, step);
     int status = GSL_CONTINUE;
-    for (int it = 0; it < 2000 && status == GSL_CONTINUE; ++it) {
-      if (gsl_multimin_fminimizer_iterate(mz) != GSL_SUCCESS) break;
-      status = gsl_multimin_test_size(gsl_multimin_fminimizer_size(mz), 1e-10);
+    for (int it = 0; it < 10000 && status == GSL_CONTINUE; ++it) {
+      if (gsl_multimin_fminimizer_iterate(mz) != GSL_SUCCESS) {
+        // No further progress: accept a simplex already small (the minimum is flat to rounding there).
+        status = gsl_multimin_fminimizer_size(mz) < 1e-5 ? GSL_SUCCESS : GSL_ENOPROG;
+        break;
+      }
+      status = gsl_multimin_test_size(gsl_multimin_fminimizer_size(mz), 1e-9);
     }
     m = gsl_vector_get(mz->x, 0);
     sg = std::exp(gsl_vector_get(mz->x, 1));
@@ -144,7 +148,7 @@ AlternativeFit fit_lognormal(const std::vector<double>& values, double d) {
     gsl_vector_free(step);
     gsl_set_error_handler(old);
     if (status != GSL_SUCCESS)
-      throw EstimationError("GSL_ENOPROG", std::string(fn) + ": simplex minimiser did not converge");
+      throw EstimationError("GSL_ENOPROG", std::string(fn) + ": simplex minimiser did not converge (the censored lognormal likelihood may have no maximum)");
   }
   AlternativeFit f;
   f.law = "lognormal";

@@ -147,9 +147,9 @@ Summary estimate(const WallContacts& wall, const CrossSections& sections, const 
     s.goodness_of_fit.push_back(g);
   }
   for (const ScanRow& r : s.scan)
-    if (!r.ok) {
+    if (!r.ok || !r.mu_I_ok) {
       if (!s.message.empty()) s.message += "\n";
-      s.message += "window scan at h = " + check::format_value(r.h) + ": " + r.message;
+      s.message += "window scan at h = " + check::format_value(r.h) + (r.ok ? " (mu_I)" : "") + ": " + r.message;
     }
   s.termination = !s.have_parameters ? Termination::failure
                   : s.message.empty() ? Termination::success
@@ -210,14 +210,17 @@ std::string Summary::full_report() const {
     r += line("  deterministic Janssen: kappa = 1/alpha = %.5g, mu = 1/(alpha kappa_K) = %.5g", fit.kappa_deterministic,
               have_parameters ? mu_m_deterministic : 0.0);
   }
-  r += line("\nwindow scan (non-overlapping windows; plateau h in [%.3g, %.3g], %d jackknife blocks)", plateau.h_lo,
-            plateau.h_hi, plateau.blocks);
+  r += line("\nwindow scan (non-overlapping windows; plateau h in [%.3g, %.3g], %d jackknife blocks; mu_I by %s)",
+            plateau.h_lo, plateau.h_hi, plateau.blocks, to_string(scan.empty() ? plateau.mu_I_method : scan.front().mu_I_method));
   r += line("%6s %7s %5s %10s %10s %9s %8s %9s %8s %9s %8s", "h", "windows", "zeros", "k", "lambda", "kappa_K", "se",
             "I_K", "se", "mu_I", "se");
   for (const ScanRow& s : scan) {
-    if (s.ok)
+    if (s.ok && s.mu_I_ok)
       r += line("%6.3g %7zu %5zu %10.5g %10.5g %9.5g %8.3g %9.5g %8.3g %9.5g %8.3g", s.h, s.windows, s.zeros,
                 s.fit.shape, s.fit.rate, s.kappa_K.value, s.kappa_K.se, s.I_K.value, s.I_K.se, s.mu_I.value, s.mu_I.se);
+    else if (s.ok)
+      r += line("%6.3g %7zu %5zu %10.5g %10.5g %9.5g %8.3g %9.5g %8.3g %9s %8s", s.h, s.windows, s.zeros,
+                s.fit.shape, s.fit.rate, s.kappa_K.value, s.kappa_K.se, s.I_K.value, s.I_K.se, "--", "--");
     else
       r += line("%6.3g  failed: %s", s.h, s.message.c_str());
   }

@@ -51,6 +51,22 @@ double friction_intensity_ratio(const std::vector<double>& G, const std::vector<
   return std::sqrt(var(G) / vk);
 }
 
+const char* to_string(FrictionRatioMethod m) {
+  switch (m) {
+    case FrictionRatioMethod::automatic: return "automatic";
+    case FrictionRatioMethod::gamma_intensities: return "gamma_intensities";
+    case FrictionRatioMethod::sd_ratio: return "sd_ratio";
+  }
+  return "sd_ratio";
+}
+
+FrictionRatioMethod resolve_friction_ratio(FrictionRatioMethod requested, const WallContacts& wall) {
+  if (requested != FrictionRatioMethod::automatic) return requested;
+  for (double t : wall.shear)
+    if (t < 0) return FrictionRatioMethod::sd_ratio;
+  return FrictionRatioMethod::gamma_intensities;
+}
+
 double friction_intensity_ratio_mle(const std::vector<double>& G, const std::vector<double>& K,
                                     const GammaMleOptions& mle) {
   if (G.size() != K.size())
@@ -79,6 +95,13 @@ double ratio(const ScanOptions& o, const std::vector<double>& G, const std::vect
                                                            : friction_intensity_ratio_mle(G, K, o.mle);
 }
 
+// Options with friction_ratio resolved for these contacts.
+ScanOptions resolved(const ScanOptions& o, const WallContacts& wall) {
+  ScanOptions r = o;
+  r.friction_ratio = resolve_friction_ratio(o.friction_ratio, wall);
+  return r;
+}
+
 Point point_from(const GammaFit& f, double h, const ScanOptions& o, const std::vector<double>& G,
                  const std::vector<double>& K) {
   return {f.shape / f.rate, h * f.shape / (f.rate * f.rate), ratio(o, G, K)};
@@ -96,8 +119,9 @@ Estimate normal_interval(double value, double se) { return {value, se, value - 1
 
 }  // namespace
 
-std::vector<ScanRow> window_scan(const WallContacts& wall, const CrossSections& sections, const ScanOptions& options) {
-  options.validate();
+std::vector<ScanRow> window_scan(const WallContacts& wall, const CrossSections& sections, const ScanOptions& requested) {
+  requested.validate();
+  const ScanOptions options = resolved(requested, wall);
   std::vector<ScanRow> rows;
   for (double h : options.h_grid) {
     ScanRow row;
@@ -115,6 +139,8 @@ std::vector<ScanRow> window_scan(const WallContacts& wall, const CrossSections& 
       const double b1 = h / (r * r), b2 = -2 * h * k / (r * r * r);
       row.kappa_K = normal_interval(k / r, std::sqrt(a1 * a1 * vk + 2 * a1 * a2 * ckr + a2 * a2 * vr));
       row.I_K = normal_interval(h * k / (r * r), std::sqrt(b1 * b1 * vk + 2 * b1 * b2 * ckr + b2 * b2 * vr));
+      row.ok = true;
+      row.mu_I_method = options.friction_ratio;
       // mu_I: delete-a-group jackknife over the independent windows, in at most 50 groups of
       // consecutive windows (one window per group when there are fewer; cost O(50 n)).
       const double mu = ratio(options, w.G, w.K);
@@ -133,19 +159,20 @@ std::vector<ScanRow> window_scan(const WallContacts& wall, const CrossSections& 
       for (double v : reps) s += (v - m) * (v - m);
       const double nn = static_cast<double>(reps.size());
       row.mu_I = normal_interval(mu, std::sqrt((nn - 1) / nn * s));
-      row.ok = true;
+      row.mu_I_ok = true;
     } catch (const std::exception& e) {
-      row.ok = false;
-      row.message = e.what();
+      row.message = e.what();  // ok stays true when only mu_I failed
     }
     rows.push_back(row);
   }
   return rows;
 }
 
-Plateau plateau_estimate(const WallContacts& wall, const CrossSections& sections, const ScanOptions& options) {
-  options.validate();
+Plateau plateau_estimate(const WallContacts& wall, const CrossSections& sections, const ScanOptions& requested) {
+  requested.validate();
+  const ScanOptions options = resolved(requested, wall);
   Plateau p;
+  p.mu_I_method = options.friction_ratio;
   p.h_lo = options.plateau_lo;
   p.h_hi = options.plateau_hi;
   p.blocks = options.jackknife_blocks;

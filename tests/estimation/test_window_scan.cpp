@@ -81,3 +81,25 @@ TEST_CASE("window scan: invalid options throw std::invalid_argument naming the f
   o.jackknife_blocks = 2;
   CHECK_THROWS_WITH(o.validate(), Catch::Contains("jackknife_blocks"));
 }
+
+TEST_CASE("window scan: automatic mu_I method uses the MLE ratio for shear >= 0 and the sd ratio otherwise; "
+          "a failing mu_I keeps the row's kappa_K and I_K",
+          "[estimation]") {
+  SyntheticSiloOptions so;
+  so.depth = 20;
+  SyntheticSilo s = synthetic_silo(so);
+  CHECK(resolve_friction_ratio(FrictionRatioMethod::automatic, s.wall) == FrictionRatioMethod::gamma_intensities);
+  s.wall.shear[0] = -0.5;  // one contact pushing the material down, in the first window
+  CHECK(resolve_friction_ratio(FrictionRatioMethod::automatic, s.wall) == FrictionRatioMethod::sd_ratio);
+  CHECK(plateau_estimate(s.wall, s.sections).mu_I_method == FrictionRatioMethod::sd_ratio);
+  ScanOptions forced;
+  forced.friction_ratio = FrictionRatioMethod::gamma_intensities;
+  forced.h_grid = {0.5};
+  forced.plateau_lo = forced.plateau_hi = 0.5;
+  const auto rows = window_scan(s.wall, s.sections, forced);
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].ok);
+  CHECK_FALSE(rows[0].mu_I_ok);
+  CHECK(rows[0].kappa_K.se > 0);
+  CHECK_THAT(rows[0].message, Catch::Contains("sd_ratio"));
+}

@@ -22,7 +22,7 @@ struct EstimateArgs {
   int jackknife_blocks = 20;
   int bootstrap_samples = 199;
   std::uint64_t seed = 20260613;
-  std::string mu_I_method = "mle";
+  std::string mu_I_method = "auto";
   std::string weighting = "uniform";
 };
 
@@ -33,8 +33,10 @@ void run_estimate(const EstimateArgs& a) {
   o.scan.plateau_lo = plateau[0];
   o.scan.plateau_hi = plateau[1];
   o.scan.jackknife_blocks = a.jackknife_blocks;
-  o.scan.friction_ratio = a.mu_I_method == "sd" ? janssen::estimation::FrictionRatioMethod::sd_ratio
-                                                : janssen::estimation::FrictionRatioMethod::gamma_intensities;
+  using janssen::estimation::FrictionRatioMethod;
+  o.scan.friction_ratio = a.mu_I_method == "sd"    ? FrictionRatioMethod::sd_ratio
+                          : a.mu_I_method == "mle" ? FrictionRatioMethod::gamma_intensities
+                                                   : FrictionRatioMethod::automatic;
   o.fit.bottom_layer = a.bottom_layer;
   o.weighting = a.weighting == "model-variance" ? janssen::estimation::JanssenWeighting::inverse_model_variance
                                                 : janssen::estimation::JanssenWeighting::uniform;
@@ -75,8 +77,9 @@ void register_estimate(CLI::App& app) {
   cmd->add_option("--bootstrap-samples", args->bootstrap_samples, "parametric bootstrap samples of the goodness-of-fit p-values")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the goodness-of-fit bootstrap")->capture_default_str();
-  cmd->add_option("--mu-I-method", args->mu_I_method, "mle: sqrt(I_G/I_K) from gamma fits; sd: sd(G)/sd(K) as in the paper")
-      ->capture_default_str()->check(CLI::IsMember({"mle", "sd"}));
+  cmd->add_option("--mu-I-method", args->mu_I_method,
+                  "mle: sqrt(I_G/I_K) from gamma fits; sd: sd(G)/sd(K) as in the paper; auto: mle unless a shear force is < 0")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "mle", "sd"}));
   cmd->add_option("--weighting", args->weighting, "Janssen fit weights: uniform or model-variance")
       ->capture_default_str()->check(CLI::IsMember({"uniform", "model-variance"}));
   cmd->callback([args] { run_estimate(*args); });

@@ -109,8 +109,8 @@ janssen::estimation::WallContacts read_wall_csv(const std::filesystem::path& pat
   const Table t(path, {"x", "side", "normal", "shear"});
   janssen::estimation::WallContacts w;
   for (std::size_t r = 0; r < t.rows(); ++r) {
+    // A contact may lie slightly above the mean top surface (x < 0); it falls outside every window.
     const double x = t.number(r, "x");
-    if (x < 0) t.fail(r, "x", t.text(r, "x") + " is negative: a depth below the top surface must be >= 0");
     std::string side = t.text(r, "side");
     std::transform(side.begin(), side.end(), side.begin(), [](unsigned char c) { return std::tolower(c); });
     if (side != "left" && side != "right") t.fail(r, "side", "unknown side '" + t.text(r, "side") + "': expected left or right");

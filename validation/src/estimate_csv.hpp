@@ -1,6 +1,7 @@
 #pragma once
 // Readers for the inputs of `janssen estimate` (the md silo exporter writes them):
-//   wall.csv     header x,side,normal,shear   side "left" or "right"; x >= 0, normal >= 0, all finite
+//   wall.csv     header x,side,normal,shear   side "left" or "right"; normal >= 0, all finite (x < 0:
+//                a contact above the mean top surface, allowed, outside every window)
 //   section.csv  header x,S                   x >= 0 strictly increasing, S >= 0, all finite
 // Columns may come in any order; extra columns are ignored; empty lines and lines starting with '#'
 // are skipped. Any problem throws std::runtime_error "<file>:<line>:<column>: <what>" where column is

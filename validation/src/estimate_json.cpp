@@ -168,7 +168,9 @@ void write_summary_json(std::ostream& out, const Summary& s) {
       gamma_fit(j, r.fit);
       estimate(j, "kappa_K", r.kappa_K, true);
       estimate(j, "I_K", r.I_K, true);
-      estimate(j, "mu_I", r.mu_I, true);
+      estimate(j, "mu_I", r.mu_I, r.mu_I_ok);
+      j.key("mu_I_method").text(to_string(r.mu_I_method));
+      if (!r.mu_I_ok) j.key("message").text(r.message);
     } else {
       j.key("message").text(r.message);
     }
@@ -181,6 +183,7 @@ void write_summary_json(std::ostream& out, const Summary& s) {
   j.key("h_hi").number(s.plateau.h_hi);
   j.key("h_used").numbers(s.plateau.h_used);
   j.key("jackknife_blocks").integer(s.plateau.blocks);
+  j.key("mu_I_method").text(to_string(s.plateau.mu_I_method));
   j.end_object();
 
   j.key("janssen_fit");

@@ -33,9 +33,10 @@ int main(int argc, char** argv) {
   app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of replicate 0; replicate r uses seed + r");
   app.add_option("--tolerance", tolerance, "allowed |coverage - 0.95| (default 0.03; --quick: 0.08)");
-  std::string mu_I_method = "mle";
-  app.add_option("--mu-I-method", mu_I_method, "mu_I estimator: mle (default) or sd (the paper's sd ratio)")
-      ->check(CLI::IsMember({"mle", "sd"}));
+  std::string mu_I_method = "auto";
+  app.add_option("--mu-I-method", mu_I_method,
+                 "mu_I estimator: auto (default; mle here, the synthetic shear is >= 0), mle, or sd (the paper's sd ratio)")
+      ->check(CLI::IsMember({"auto", "mle", "sd"}));
   std::string export_dir;
   app.add_option("--export-csv", export_dir,
                  "write replicate 0 as <dir>/wall.csv and <dir>/section.csv (the `janssen estimate` inputs) and exit");
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   Options options;
   options.gof_h = {};  // goodness of fit is not part of this validation
   if (mu_I_method == "sd") options.scan.friction_ratio = FrictionRatioMethod::sd_ratio;
+  if (mu_I_method == "mle") options.scan.friction_ratio = FrictionRatioMethod::gamma_intensities;
   options.prediction_points = 2;
 
   std::vector<std::vector<double>> values(8), ses(8);

@@ -14,7 +14,8 @@ enum class Side { left, right };
 
 // One entry per wall contact; all vectors have the same length.
 struct WallContacts {
-  std::vector<double> x;       // depth, finite >= 0
+  std::vector<double> x;       // depth, finite (a contact slightly above the mean top surface has x < 0;
+                               // contacts outside the cross-sections' range fall in no window)
   std::vector<Side> side;
   std::vector<double> normal;  // normal force, finite >= 0
   std::vector<double> shear;   // wall shear force, finite (either sign)
@@ -22,7 +23,7 @@ struct WallContacts {
   std::size_t size() const { return x.size(); }
   void add(double x_, Side side_, double normal_, double shear_);
   // Throws std::invalid_argument naming the first offending entry: unequal lengths, a non-finite or
-  // negative depth, a negative normal force, a non-finite shear, or a wall with no contact.
+  // depth, a negative normal force, a non-finite shear, or a wall with no contact.
   void validate() const;
 };
 

@@ -31,7 +31,16 @@
 
 namespace janssen::estimation {
 
-enum class FrictionRatioMethod { gamma_intensities, sd_ratio };
+// automatic (default): gamma_intensities when every wall contact's shear force is >= 0 (then every
+// G_h >= 0), sd_ratio otherwise (real fillings have contacts, mostly near the top, whose shear pushes
+// the material down). The method used is reported (ScanRow::mu_I_method, Plateau::mu_I_method).
+enum class FrictionRatioMethod { automatic, gamma_intensities, sd_ratio };
+
+const char* to_string(FrictionRatioMethod m);
+
+struct ScanOptions;
+// The method `options.friction_ratio` resolves to for these contacts (never automatic).
+FrictionRatioMethod resolve_friction_ratio(FrictionRatioMethod requested, const WallContacts& wall);
 
 struct ScanOptions {
   // Window lengths h (x units). Default 0.1, 0.2, ..., 1.0: the paper's range, from windows holding a
@@ -47,7 +56,7 @@ struct ScanOptions {
   double x_begin = -1.0;
   double x_end = -1.0;
   GammaMleOptions mle;
-  FrictionRatioMethod friction_ratio = FrictionRatioMethod::gamma_intensities;
+  FrictionRatioMethod friction_ratio = FrictionRatioMethod::automatic;
 
   // Throws std::invalid_argument naming the field: h_grid non-empty, finite > 0, strictly increasing;
   // 0 < plateau_lo <= plateau_hi with at least one grid point in the range; jackknife_blocks >= 3.
@@ -58,7 +67,9 @@ struct ScanRow {
   double h = 0;
   std::size_t windows = 0;
   std::size_t zeros = 0;   // windows with K_h == 0 (left-censored in the MLE)
-  bool ok = false;         // false: the MLE failed for this h (see message); the numbers are 0
+  bool ok = false;         // false: the MLE of K_h failed for this h (see message); the numbers are 0
+  bool mu_I_ok = false;    // false: mu_I could not be estimated at this h (see message)
+  FrictionRatioMethod mu_I_method = FrictionRatioMethod::sd_ratio;
   std::string message;
   GammaFit fit;            // k = fit.shape, lambda(h) = fit.rate
   Estimate kappa_K, I_K, mu_I;  // normal-quantile intervals
@@ -69,6 +80,7 @@ struct Plateau {
   std::vector<double> h_used;    // grid points averaged
   int blocks = 0;
   Estimate kappa_K, I_K, mu_I;   // log-scale t_{B-1} intervals
+  FrictionRatioMethod mu_I_method = FrictionRatioMethod::sd_ratio;
   double cov[3][3] = {};         // covariance of (kappa_K, I_K, mu_I): v_i v_j x jackknife cov of the logs
 };
 
