@@ -18,13 +18,16 @@ include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
+if(JANSSEN_BUILD_TESTS)
+  enable_testing()  # before the modules: validation/ registers its programs as tests
+endif()
+
 add_subdirectory(janssen)
 add_subdirectory(estimation)
 add_subdirectory(md)
 add_subdirectory(validation)
 
 if(JANSSEN_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 

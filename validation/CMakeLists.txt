@@ -11,7 +11,9 @@ target_sources(janssen_cli PRIVATE
 )
 # `janssen simulate`
 target_sources(janssen_cli PRIVATE
+  src/cmd_simulate.cpp
 )
+target_link_libraries(janssen_cli PRIVATE janssen_hdf5)
 # `janssen estimate`
 target_sources(janssen_cli PRIVATE
   src/cmd_estimate.cpp
@@ -36,7 +38,12 @@ string(APPEND _scenes_text "};\n}  // namespace janssen::cli::generated\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenes.hpp CONTENT "${_scenes_text}" @ONLY)
 # `janssen pipeline`
 target_sources(janssen_cli PRIVATE
+  src/cmd_pipeline.cpp
+  src/pipeline_stages.cpp
 )
+target_link_libraries(janssen_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(janssen_cli PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(PROGRAMS report/make_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/janssen)
 target_include_directories(janssen_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(janssen_cli PUBLIC janssen::core janssen::estimation janssen::md CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 janssen_warnings(janssen_cli)
@@ -52,13 +59,26 @@ if(JANSSEN_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# validate_moments
+add_executable(validate_moments src/validate_moments.cpp)
+set_target_properties(validate_moments PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(validate_moments PRIVATE janssen::core Boost::headers CLI11::CLI11 fmt::fmt)
+janssen_warnings(validate_moments)
+if(JANSSEN_BUILD_TESTS)
+  add_test(NAME validate_moments_quick COMMAND validate_moments --quick --threads 2)
+  set_tests_properties(validate_moments_quick PROPERTIES LABELS "validation" TIMEOUT 300)
+  if(JANSSEN_LONG_TESTS)
+    add_test(NAME validate_moments_full COMMAND validate_moments --threads 2)
+    set_tests_properties(validate_moments_full PROPERTIES LABELS "long" TIMEOUT 7200)
+  endif()
+endif()
+
 # validate_estimation: bias and coverage of the section-4 procedure on synthetic silos.
 add_executable(validate_estimation src/validate_estimation.cpp)
 set_target_properties(validate_estimation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(validate_estimation PRIVATE janssen::estimation CLI11::CLI11)
 janssen_warnings(validate_estimation)
 if(JANSSEN_BUILD_TESTS)
-  enable_testing()  # this directory is added before the root's enable_testing()
   add_test(NAME validate_estimation_quick COMMAND validate_estimation --quick)
   set_tests_properties(validate_estimation_quick PROPERTIES LABELS validation TIMEOUT 300)
   if(JANSSEN_LONG_TESTS)

@@ -121,6 +121,7 @@ const DoubleField fill_doubles[] = {
     {"relax_time_step", &SiloFillOptions::relax_time_step},
     {"relax_ke_per_particle", &SiloFillOptions::relax_ke_per_particle},
     {"relax_ke_max", &SiloFillOptions::relax_ke_max},
+    {"relax_force_ratio", &SiloFillOptions::relax_force_ratio},
     {"relax_min_time", &SiloFillOptions::relax_min_time},
     {"relax_max_time", &SiloFillOptions::relax_max_time}};
 struct MaterialField {
@@ -148,11 +149,13 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     for (const auto& d : fill_doubles) f.attr("/parameters/fill", d.name, r.fill.*(d.member));
     f.attr("/parameters/fill", "particles", std::int64_t(r.fill.particles));
     f.attr("/parameters/fill", "seed", std::int64_t(r.fill.seed));
+    f.attr("/parameters/fill", "relax_quiet_checks", std::int64_t(r.fill.relax_quiet_checks));
     f.attr("/parameters/fill", "threads", std::int64_t(r.fill.threads));
     f.attr("/parameters/fill", "trigger", std::string(trigger_name(r.fill.trigger)));
     f.attr("/parameters/fill", "random_orientation", std::int64_t(r.fill.random_orientation));
     f.attr("/parameters/fill", "allow_unstable_time_step", std::int64_t(r.fill.allow_unstable_time_step));
     f.attr("/parameters/fill", "keep_velocities_at_restart", std::int64_t(r.fill.keep_velocities_at_restart));
+    f.attr("/parameters/fill", "relax_quench", std::int64_t(r.fill.relax_quench));
     f.create_group("/parameters/material");
     for (const auto& m : material_fields) f.attr("/parameters/material", m.name, r.material.*(m.member));
 
@@ -195,6 +198,10 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.attr("/progress", "kinetic_energy", p.kinetic_energy);
     f.attr("/progress", "max_particle_kinetic_energy", p.max_particle_kinetic_energy);
     f.attr("/progress", "relaxed", std::int64_t(p.relaxed));
+    f.attr("/progress", "max_force_ratio", p.max_force_ratio);
+    f.attr("/progress", "mean_force_ratio", p.mean_force_ratio);
+    f.attr("/progress", "quiet_checks", std::int64_t(p.quiet_checks));
+    f.attr("/progress", "quenches", std::int64_t(p.quenches));
   });
 }
 
@@ -208,6 +215,7 @@ FillingRecord read_filling(const std::string& path) {
   for (const auto& d : fill_doubles) r.fill.*(d.member) = f.attr_double("/parameters/fill", d.name);
   r.fill.particles = std::uint64_t(f.attr_int("/parameters/fill", "particles"));
   r.fill.seed = std::uint64_t(f.attr_int("/parameters/fill", "seed"));
+  r.fill.relax_quiet_checks = std::uint64_t(f.attr_int("/parameters/fill", "relax_quiet_checks"));
   r.fill.threads = int(f.attr_int("/parameters/fill", "threads"));
   const std::string trig = f.attr_string("/parameters/fill", "trigger");
   bool found = false;
@@ -218,6 +226,7 @@ FillingRecord read_filling(const std::string& path) {
   r.fill.random_orientation = f.attr_int("/parameters/fill", "random_orientation") != 0;
   r.fill.allow_unstable_time_step = f.attr_int("/parameters/fill", "allow_unstable_time_step") != 0;
   r.fill.keep_velocities_at_restart = f.attr_int("/parameters/fill", "keep_velocities_at_restart") != 0;
+  r.fill.relax_quench = f.attr_int("/parameters/fill", "relax_quench") != 0;
   for (const auto& m : material_fields) r.material.*(m.member) = f.attr_double("/parameters/material", m.name);
 
   State& s = r.state;
@@ -264,6 +273,10 @@ FillingRecord read_filling(const std::string& path) {
   p.kinetic_energy = f.attr_double("/progress", "kinetic_energy");
   p.max_particle_kinetic_energy = f.attr_double("/progress", "max_particle_kinetic_energy");
   p.relaxed = f.attr_int("/progress", "relaxed") != 0;
+  p.max_force_ratio = f.attr_double("/progress", "max_force_ratio");
+  p.mean_force_ratio = f.attr_double("/progress", "mean_force_ratio");
+  p.quiet_checks = std::uint64_t(f.attr_int("/progress", "quiet_checks"));
+  p.quenches = std::uint64_t(f.attr_int("/progress", "quenches"));
   return r;
 }
 

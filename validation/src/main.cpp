@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   janssen::cli::add_moments_command(app);
   janssen::cli::register_fill(app);
   janssen::cli::register_measure(app);
+  janssen::cli::register_simulate(app);
+  janssen::cli::add_pipeline_command(app);
   janssen::cli::register_estimate(app);
   try {
     app.parse(argc, argv);

@@ -10,7 +10,8 @@
 //   window mean/variance: mean/var of w_i.
 // Standard errors by the influence function psi_i of each estimator (x_i - m for the mean,
 // (x_i - m)^2 - s2 for the variance, (x_i - m_x)(y_i - m_y) - c for the covariance):
-//   SE = sd(psi) / sqrt(N)  (for the variance this is sqrt((m4 - m2^2) / N)).
+//   SE = sd(psi) / sqrt(N)  (for the variance this is sqrt((m4 - m2^2) / N)),
+//   skewness of the estimator = E[(psi - mean)^3] / (sd(psi)^3 sqrt(N)).
 // Quantiles: order statistic x_(ceil(N p)); distribution-free interval from the ranks
 // N p -+ z sqrt(N p (1 - p)), z the normal quantile of (1 + confidence)/2.
 #include <cstdint>
@@ -25,7 +26,11 @@ namespace janssen::mc {
 
 struct Estimate {
   double value = 0;
-  double se = 0;  // standard error
+  double se = 0;        // standard error
+  // Skewness of the estimator's sampling distribution, skew(psi) / sqrt(N) (multilevel: third
+  // cumulant sum_l mu3_l / N_l^2 over SE^3). Large values (rare events dominate, e.g. a few
+  // jumps at shallow depth for small lambda) mean the normal approximation of z is poor.
+  double skewness = 0;
 };
 
 struct QuantileEstimate {
@@ -41,13 +46,13 @@ enum class TargetQuantity { mean, variance };  // SE checked by the stopping rul
 
 struct MomentRequest {
   std::vector<double> depths;           // finite > 0
-  double window = 0;                    // h of M_h(x) at each depth; 0 = no window estimates
+  std::vector<double> windows;          // h > 0 of M_h(x) at each depth; empty = no window estimates
   int max_raw_moment = 0;               // E S^n, n = 1..max_raw_moment (0..8)
   bool covariance = false;              // Cov[S(x_i), S(x_j)], i < j
   std::vector<double> quantile_levels;  // in (0, 1); not available from multilevel runs
   double confidence = 0.95;             // of the quantile intervals, in (0, 1)
   void validate() const;                // std::invalid_argument naming the field
-  // Depths the solver must observe: depths and depths + window.
+  // Depths the solver must observe: depths and depths + h for every window h.
   std::vector<double> observation_depths() const;
 };
 
@@ -67,8 +72,9 @@ struct RunOptions {
 struct MonteCarloResult {
   std::string solver;
   std::vector<double> depths;
-  double window = 0;
-  std::vector<Estimate> mean, variance, window_mean, window_variance;  // [depth]
+  std::vector<double> windows;
+  std::vector<Estimate> mean, variance;                                 // [depth]
+  std::vector<std::vector<Estimate>> window_mean, window_variance;      // [window][depth]
   std::vector<std::vector<Estimate>> covariance;                        // [i][j], symmetric
   std::vector<std::vector<Estimate>> raw_moments;                       // [n - 1][depth]
   std::vector<std::vector<QuantileEstimate>> quantiles;                 // [depth][level]
@@ -89,7 +95,8 @@ MonteCarloResult run_richardson(const GridSolver& grid, const MomentRequest& req
                                 const RunOptions& options);
 
 struct MlmcOptions {
-  double coarse_cell = 0.5;            // level-0 cell size d_0; level l uses d_0 / 2^l
+  double coarse_cell = 0.5;            // level-0 cell size d_0; level l bisects level l-1's cells
+  double surface_grading = 0;          // GridOptions::surface_grading of the level-0 grid
   double target_rmse = 0;              // > 0: adaptive levels and samples (Giles); 0: fixed
                                        //   min_levels levels sharing options.max_paths
   TargetQuantity target = TargetQuantity::variance;  // quantity whose RMSE drives the run, at

@@ -25,8 +25,9 @@ constexpr std::uint32_t silo_drop = 0x4D440100;  // release velocity, spin and o
 
 // When the next particle is released (all energies translational + rotational).
 enum class DropTrigger : std::uint8_t {
-  mean_kinetic_energy,  // paper: KE / N < ke_per_particle (fires ever earlier as N grows)
-  max_kinetic_energy,   // default: max over particles of KE_i < ke_max (does not weaken with N)
+  mean_kinetic_energy,  // default, the paper's: KE / N < ke_per_particle (fires ever earlier as N grows)
+  max_kinetic_energy,   // max over particles of KE_i < ke_max (does not weaken with N; a rocking
+                        // top particle can hold it above ke_max, then max_drop_interval releases)
   last_particle_at_rest // KE of the particle released last < ke_max
 };
 
@@ -47,12 +48,12 @@ struct SiloFillOptions {
   bool random_orientation = true;  // ellipses: angle uniform in [0, pi) (else 0)
 
   // Trigger for the next drop, checked every check_interval seconds of simulated time.
-  DropTrigger trigger = DropTrigger::max_kinetic_energy;
+  DropTrigger trigger = DropTrigger::mean_kinetic_energy;
   double ke_per_particle = 1e-7;   // [J] for mean_kinetic_energy (LAMMPS peer: 1e-4 m g r)
   double ke_max = 1e-6;            // [J] for max_kinetic_energy and last_particle_at_rest
   double check_interval = 1e-3;    // [s] of simulated time between trigger checks (> 0)
   double min_drop_interval = 0.0;  // [s] no drop earlier than this after the previous one (>= 0)
-  double max_drop_interval = 2.0;  // [s] drop anyway after this (counted in FillProgress::timeouts)
+  double max_drop_interval = 1.0;  // [s] drop anyway after this (counted in FillProgress::timeouts)
 
   // Time steps: fill_time_step while dropping, relax_time_step for the final relaxation (paper 1e-4
   // then 1e-5 s; the engine refuses dt above its stability bound unless allow_unstable_time_step).
@@ -61,10 +62,22 @@ struct SiloFillOptions {
   bool allow_unstable_time_step = false;
   bool keep_velocities_at_restart = true;  // false: the paper's restart, velocities set to zero
 
-  // Relaxation: run at relax_time_step until KE / N < relax_ke_per_particle and max KE_i <
-  // relax_ke_max (both checked every check_interval), at least relax_min_time, at most relax_max_time.
+  // Relaxation: run at relax_time_step until, at relax_quiet_checks consecutive checks (every
+  // check_interval), KE / N < relax_ke_per_particle, max KE_i < relax_ke_max and the mean net
+  // force (contacts + gravity) (1/N) sum |F_i| < relax_force_ratio m g; at least relax_min_time, at
+  // most relax_max_time. A KE test alone can fire at the turning point of a rocking particle (no
+  // tangential damping between particles); the force test is static equilibrium itself, and it
+  // bounds the balance residual |walls + floor - W| / W by relax_force_ratio.
   double relax_ke_per_particle = 1e-9;  // [J]
   double relax_ke_max = 1e-8;           // [J]
+  double relax_force_ratio = 5e-4;      // mean |F_i| / (m g), > 0
+  // Quench: at every relaxation check, zero the velocity and spin of each particle whose power
+  // F_i . v_i + tau_i omega_i is negative (moving against its net force, i.e. past a turning point).
+  // Without it an ellipse pile keeps an undamped rocking mode (a particle rolling in its pocket: no
+  // tangential damping between particles, almost no normal-overlap change), seen here as a 0.25 s
+  // KE cycle of ~1e-5 J that never decays. The paper's own restart also set velocities to zero.
+  bool relax_quench = true;
+  std::uint64_t relax_quiet_checks = 10;  // consecutive checks, >= 1
   double relax_min_time = 0.01;         // [s]
   double relax_max_time = 10.0;         // [s]; exceeded: FillProgress::relaxed = false (not an error)
 
@@ -88,6 +101,10 @@ struct FillProgress {
   double relax_start_time = 0;      // simulated time the relaxation began [s]
   double kinetic_energy = 0;        // total at the last check [J]
   double max_particle_kinetic_energy = 0;  // [J]
+  double max_force_ratio = 0;       // max_i |F_i| / (m g) at the last check
+  double mean_force_ratio = 0;      // (1/N) sum_i |F_i| / (m g) at the last check
+  std::uint64_t quiet_checks = 0;   // consecutive relaxation checks meeting every threshold
+  std::uint64_t quenches = 0;       // particle velocities zeroed by the relaxation quench
   bool relaxed = false;             // relaxation reached its thresholds
 };
 
