@@ -275,12 +275,12 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
                export_filling(dir, scene, command);
              });
 
-  // mu_I by the paper's sd ratio: the window shear of a DEM filling can be negative (the wall pulls
-  // the material down locally), which the gamma-intensity ratio cannot take.
+  // mu_I by the estimate command's automatic choice: the gamma-intensity ratio when every wall shear
+  // is >= 0, else the paper's sd ratio (a DEM wall can pull the material down locally).
   stages.run("estimate", Fingerprint().add(version).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
              {estimates, dir / "windows.csv", dir / "curves.csv"}, [&] {
                run_child({exe, "estimate", "--wall-csv", (dir / "wall.csv").string(), "--section-csv",
-                          (dir / "section.csv").string(), "--mu-I-method", "sd", "--json", estimates.string(), "--force"});
+                          (dir / "section.csv").string(), "--json", estimates.string(), "--force"});
                export_moving_averages(dir);
              });
 
