@@ -10,7 +10,7 @@ janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS
 
 # pipeline: the tiny scene end to end (default run), the quick scene as a long validation run.
 add_test(NAME pipeline_tiny_scene_end_to_end
-  COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" | grep -q 'stage fill: up to date' && /usr/bin/python3 \"$1\" \"$2\""
+  COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" | grep -q 'stage fill: up to date' && /usr/bin/python3 \"$1\" \"$2\" --janssen \"$0\""
     $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny)
 set_tests_properties(pipeline_tiny_scene_end_to_end PROPERTIES LABELS "validation;pipeline" TIMEOUT 600)
 if(JANSSEN_LONG_TESTS)

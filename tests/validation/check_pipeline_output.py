@@ -2,12 +2,17 @@
 """Asserts that a pipeline output folder is complete: every estimate key present with a finite
 value, the report files and every figure present and non-empty.
 
-usage: check_pipeline_output.py DIR [--no-figures]
+With --janssen EXE it also runs `EXE estimate --profiles DIR/profiles.h5` and asserts that its
+estimates equal those of the pipeline (which read the 17-digit wall.csv/section.csv: the same numbers).
+
+usage: check_pipeline_output.py DIR [--no-figures] [--janssen EXE]
 """
 import json
 import math
 import os
+import subprocess
 import sys
+import tempfile
 
 KEYS = ["kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda"]
 FILES = ["filling.h5", "profiles.h5", "wall.csv", "section.csv", "particles.csv", "forces.csv", "filling.json",
@@ -38,9 +43,21 @@ def main():
     for s in ("fill", "measure", "estimate", "predict", "report"):
         if s not in stages.get("stages", {}):
             failures.append(f"stages.json has no stage {s}")
+    checks = 0
+    if "--janssen" in sys.argv:
+        exe = sys.argv[sys.argv.index("--janssen") + 1]
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "e.json")
+            subprocess.run([exe, "estimate", "--profiles", os.path.join(d, "profiles.h5"), "--json", out],
+                           check=True, stdout=subprocess.DEVNULL)
+            other = json.load(open(out))
+        for k in KEYS:
+            checks += 1
+            if other.get(k) != est.get(k):
+                failures.append(f"estimate --profiles gives {k} = {other.get(k)!r}, the CSV path {est.get(k)!r}")
     for f in failures:
         print("FAIL:", f)
-    print(f"{len(FILES) + (len(FIGURES) if figures else 0) + 2 * len(KEYS) - len(failures)} passed, {len(failures)} failed")
+    print(f"{len(FILES) + (len(FIGURES) if figures else 0) + 2 * len(KEYS) + checks - len(failures)} passed, {len(failures)} failed")
     return 1 if failures else 0
 
 

@@ -16,7 +16,7 @@ namespace janssen::cli {
 namespace {
 
 struct EstimateArgs {
-  std::string wall_csv, section_csv, h_grid = "0.1:1.0:0.1", plateau = "0.3,0.7", json;
+  std::string wall_csv, section_csv, profiles, h_grid = "0.1:1.0:0.1", plateau = "0.3,0.7", json;
   bool force = false;
   double bottom_layer = 2.0;
   int jackknife_blocks = 20;
@@ -43,12 +43,21 @@ void run_estimate(const EstimateArgs& a) {
   o.gof.bootstrap_samples = a.bootstrap_samples;
   o.gof.seed = a.seed;
   o.validate();
-  // Read both files completely before computing or writing anything.
-  const auto wall = read_wall_csv(a.wall_csv);
-  const auto sections = read_section_csv(a.section_csv);
+  // Read the input completely before computing or writing anything.
+  if (a.profiles.empty() && (a.wall_csv.empty() || a.section_csv.empty()))
+    throw std::runtime_error("janssen estimate: give --profiles FILE, or both --wall-csv and --section-csv");
+  EstimationInput in;
+  if (a.profiles.empty()) {
+    in.wall = read_wall_csv(a.wall_csv);
+    in.sections = read_section_csv(a.section_csv);
+  } else {
+    in = read_profiles_input(a.profiles);
+  }
+  const auto& wall = in.wall;
+  const auto& sections = in.sections;
   const auto summary = janssen::estimation::estimate(wall, sections, o);
-  std::cout << "janssen estimate: " << wall.size() << " wall contacts (" << a.wall_csv << "), " << sections.size()
-            << " cross-sections (" << a.section_csv << ")\n"
+  std::cout << "janssen estimate: " << wall.size() << " wall contacts, " << sections.size() << " cross-sections ("
+            << (a.profiles.empty() ? a.wall_csv + ", " + a.section_csv : a.profiles) << ")\n"
             << summary.full_report();
   if (summary.termination == janssen::estimation::Termination::failure)
     throw std::runtime_error("estimation failed, no output written:\n" + summary.message);
@@ -65,8 +74,12 @@ void run_estimate(const EstimateArgs& a) {
 void register_estimate(CLI::App& app) {
   auto args = std::make_shared<EstimateArgs>();
   CLI::App* cmd = app.add_subcommand("estimate", "estimate kappa_K, I_K, mu_m, mu_I, alpha from wall forces and S(x) (paper section 4)");
-  cmd->add_option("--wall-csv", args->wall_csv, "wall contacts: header x,side,normal,shear")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--section-csv", args->section_csv, "cross-sections: header x,S")->required()->check(CLI::ExistingFile);
+  auto* wall = cmd->add_option("--wall-csv", args->wall_csv, "wall contacts: header x,side,normal,shear")->check(CLI::ExistingFile);
+  auto* section = cmd->add_option("--section-csv", args->section_csv, "cross-sections: header x,S")->check(CLI::ExistingFile);
+  cmd->add_option("--profiles", args->profiles, "instead of the two CSV files: a profiles.h5 from janssen measure")
+      ->check(CLI::ExistingFile)
+      ->excludes(wall)
+      ->excludes(section);
   cmd->add_option("--h-grid", args->h_grid, "window lengths, start:stop:step or a comma list")->capture_default_str();
   cmd->add_option("--plateau", args->plateau, "plateau range lo,hi of h")->capture_default_str();
   cmd->add_option("--json", args->json, "write the summary as JSON to this file");

@@ -25,6 +25,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "estimate_csv.hpp"
 #include "janssen/estimation/moving_average.hpp"
 #include "janssen/estimation/predictions.hpp"
 #include "janssen/md/measure.hpp"
@@ -151,10 +152,9 @@ void export_filling(const fs::path& dir, const Scene& scene, const std::string& 
 
 // The estimation's input from profiles.h5 (already dimensionless).
 void load_profiles(const fs::path& dir, estimation::WallContacts& wall, estimation::CrossSections& sections) {
-  const md::ProfilesRecord prof = md::read_profiles((dir / "profiles.h5").string());
-  for (const auto& w : prof.dimensionless.wall)
-    wall.add(w.x, w.right ? estimation::Side::right : estimation::Side::left, w.normal, w.shear);
-  for (const auto& s : prof.dimensionless.sections) sections.add(s.x, s.S);
+  EstimationInput in = read_profiles_input(dir / "profiles.h5");
+  wall = std::move(in.wall);
+  sections = std::move(in.sections);
 }
 
 // Moving averages for the figures: windows.csv (non-overlapping windows, h = 0.2, 0.5, 0.8: the

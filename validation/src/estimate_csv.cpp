@@ -1,5 +1,7 @@
 #include "estimate_csv.hpp"
 
+#include "janssen/md/state_io.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -191,6 +193,15 @@ std::vector<double> parse_pair(const std::string& text, const std::string& optio
   if (c == std::string::npos || text.find(',', c + 1) != std::string::npos)
     throw std::invalid_argument(option + " " + text + ": expected two numbers lo,hi");
   return {parse_number(text.substr(0, c), option, text), parse_number(text.substr(c + 1), option, text)};
+}
+
+EstimationInput read_profiles_input(const std::filesystem::path& path) {
+  const janssen::md::ProfilesRecord prof = janssen::md::read_profiles(path.string());
+  EstimationInput in;
+  for (const auto& w : prof.dimensionless.wall)
+    in.wall.add(w.x, w.right ? janssen::estimation::Side::right : janssen::estimation::Side::left, w.normal, w.shear);
+  for (const auto& s : prof.dimensionless.sections) in.sections.add(s.x, s.S);
+  return in;
 }
 
 }  // namespace janssen::cli

@@ -18,6 +18,14 @@ namespace janssen::cli {
 janssen::estimation::WallContacts read_wall_csv(const std::filesystem::path& path);
 janssen::estimation::CrossSections read_section_csv(const std::filesystem::path& path);
 
+// The same data from the dimensionless tables of a profiles.h5 (`janssen measure`, docs/hdf5.md).
+// Throws std::runtime_error naming the file and the object when it cannot be read.
+struct EstimationInput {
+  janssen::estimation::WallContacts wall;
+  janssen::estimation::CrossSections sections;
+};
+EstimationInput read_profiles_input(const std::filesystem::path& path);
+
 // "start:stop:step" (stop included to 1e-9 relative) or a comma list "0.2,0.5,0.8".
 // Throws std::invalid_argument naming the option and the text.
 std::vector<double> parse_h_grid(const std::string& text, const std::string& option = "--h-grid");
