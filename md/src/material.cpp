@@ -4,15 +4,13 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "check.hpp"
+
 namespace janssen::md {
 
 namespace {
 void require(bool ok, const char* field, double value, const char* constraint) {
-  if (ok) return;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  throw std::invalid_argument(std::string("janssen::md::Material: field ") + field + " = " + buf +
-                              " is invalid: expected " + constraint);
+  detail::require_field("Material", ok, field, value, constraint);
 }
 }  // namespace
 

@@ -5,15 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "check.hpp"
+
 namespace janssen::md {
 
 namespace {
 void require(bool ok, const char* field, double value, const char* constraint) {
-  if (ok) return;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  throw std::invalid_argument(std::string("janssen::md::Options: field ") + field + " = " + buf +
-                              " is invalid: expected " + constraint);
+  detail::require_field("Options", ok, field, value, constraint);
 }
 }  // namespace
 

@@ -11,16 +11,14 @@
 #include "janssen/md/particles.hpp"
 #include "janssen/md/walls.hpp"
 
+#include "check.hpp"
+
 namespace janssen::md {
 
 namespace {
 
 void require(bool ok, const char* field, double value, const char* constraint) {
-  if (ok) return;
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  throw std::invalid_argument(std::string("janssen::md::SiloFillOptions: field ") + field + " = " + buf +
-                              " is invalid: expected " + constraint);
+  detail::require_field("SiloFillOptions", ok, field, value, constraint);
 }
 
 bool pos(double v) { return std::isfinite(v) && v > 0; }

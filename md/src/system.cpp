@@ -12,15 +12,13 @@
 #include "janssen/md/contact_geometry.hpp"
 #include "janssen/md/contact_laws.hpp"
 
+#include "check.hpp"
+
 namespace janssen::md {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return detail::format_number(v); }
 
 // Shape policies: the kernels are instantiated once per shape, so the disk instantiation holds no
 // ellipse code.

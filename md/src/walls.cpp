@@ -7,14 +7,12 @@
 
 #include "janssen/md/particles.hpp"
 
+#include "check.hpp"
+
 namespace janssen::md {
 
 namespace {
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return detail::format_number(v); }
 }  // namespace
 
 std::vector<Wall> silo_walls(double half_width) {

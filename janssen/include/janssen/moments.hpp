@@ -16,7 +16,8 @@ double mean(const NoiseParameters& p, double x);
 double variance(const NoiseParameters& p, double x);
 // Cov[S(x), S(y)] = exp(-P1 |y - x|) Var S(min(x, y)) for any order of x and y (eq 12 corrected).
 double covariance(const NoiseParameters& p, double x, double y);
-// Cov[S(x), S(x + dx)] with the lag dx > 0 given separately (avoids rounding x + dx - x).
+// Cov[S(x), S(x + dx)] with the lag given separately (avoids rounding x + dx - x); dx of either
+// sign with x + dx > 0.
 double covariance_lag(const NoiseParameters& p, double x, double dx);
 // Corr[S(x), S(y)] = Cov / sqrt(V(x) V(y)); 1 when x == y; 0 in the deterministic limit.
 double correlation(const NoiseParameters& p, double x, double y);

@@ -9,6 +9,7 @@ constexpr std::uint32_t test_bed_jitter = 0x4D440001;       // tests: jittered l
 constexpr std::uint32_t test_bed_velocity = 0x4D440002;     // tests: initial velocities
 constexpr std::uint32_t benchmark_bed_jitter = 0x4D440003;  // md_benchmark bed
 constexpr std::uint32_t benchmark_bed_velocity = 0x4D440004;
-// 0x4D440100 and up: reserved for the silo filling protocol (drops, orientations, velocities).
+// 0x4D440100 and up: the silo filling protocol.
+constexpr std::uint32_t silo_drop = 0x4D440100;  // release velocity, spin and orientation of drop k
 
 }  // namespace janssen::md::streams

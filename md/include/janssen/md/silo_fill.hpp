@@ -14,14 +14,10 @@
 
 #include "janssen/md/material.hpp"
 #include "janssen/md/options.hpp"
+#include "janssen/md/random_streams.hpp"
 #include "janssen/md/system.hpp"
 
 namespace janssen::md {
-
-namespace streams {
-// In the range random_streams.hpp reserves for the silo filling protocol.
-constexpr std::uint32_t silo_drop = 0x4D440100;  // release velocity, spin and orientation of drop k
-}  // namespace streams
 
 // When the next particle is released (all energies translational + rotational).
 enum class DropTrigger : std::uint8_t {
