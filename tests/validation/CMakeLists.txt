@@ -12,7 +12,13 @@ janssen_add_catch_test(test_scene SOURCES test_scene.cpp LIBS janssen_cli LABELS
 add_test(NAME pipeline_tiny_scene_end_to_end
   COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" && \"$0\" pipeline --scene tiny --out \"$2\" | grep -q 'stage fill: up to date' && /usr/bin/python3 \"$1\" \"$2\" --janssen \"$0\""
     $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny)
-set_tests_properties(pipeline_tiny_scene_end_to_end PROPERTIES LABELS "validation;pipeline" TIMEOUT 600)
+set_tests_properties(pipeline_tiny_scene_end_to_end PROPERTIES LABELS "validation;pipeline" TIMEOUT 600
+  FIXTURES_SETUP pipeline_tiny)
+add_test(NAME pipeline_report_without_matplotlib
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_without_matplotlib.py
+    ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny ${PROJECT_SOURCE_DIR}/validation/report/make_report.py)
+set_tests_properties(pipeline_report_without_matplotlib PROPERTIES LABELS "validation;pipeline" TIMEOUT 120
+  FIXTURES_REQUIRED pipeline_tiny)
 if(JANSSEN_LONG_TESTS)
   add_test(NAME pipeline_quick_scene_end_to_end
     COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene quick --threads 2 --out \"$2\" && /usr/bin/python3 \"$1\" \"$2\""

@@ -1,0 +1,2 @@
+# Stand-in that makes `import matplotlib` fail, to test the report on a machine without it.
+raise ImportError("matplotlib is hidden by tests/validation/no_matplotlib")
