@@ -31,3 +31,10 @@ janssen_add_catch_test(test_cmd_estimate
   SOURCES test_cmd_estimate.cpp
   LIBS janssen_cli nlohmann_json::nlohmann_json LABELS estimation)
 janssen_add_catch_test(test_fill_measure SOURCES test_fill_measure.cpp LIBS janssen_cli LABELS validation)
+
+# pipeline over a scene list: each scene complete in DIR/<name>/, and a comparison table row per scene.
+add_test(NAME pipeline_scene_list_writes_a_comparison
+  COMMAND /bin/sh -c "rm -rf \"$2\" && \"$0\" pipeline --scene \"tiny,$3\" --out \"$2\" && /usr/bin/python3 \"$1\" \"$2/tiny\" && /usr/bin/python3 \"$1\" \"$2/tiny-disks\" && test $(grep -c '^| tiny' \"$2/comparison.md\") -eq 2"
+    $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_list
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-disks.toml)
+set_tests_properties(pipeline_scene_list_writes_a_comparison PROPERTIES LABELS "validation;pipeline" TIMEOUT 600)

@@ -1,4 +1,4 @@
-// `janssen pipeline --scene NAME|file.toml|paper-all --out DIR [--threads T] [--force]`
+// `janssen pipeline --scene NAME|file.toml|LIST|paper-all --out DIR [--threads T] [--force]`
 // Fill -> measure -> estimate -> predict -> report (docs/pipeline.md). Every stage is resumable:
 // it is skipped when its outputs exist and its fingerprint (program version, parameters, input file
 // contents) matches the record in DIR/stages.json. The fill and measure stages run this program's own
@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -295,38 +296,55 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
   std::cout << "[" << scene.name << "] report: " << (dir / "report.md").string() << "\n";
 }
 
-// The six paper scenes into DIR/<scene>/, then DIR/comparison.md: our estimates beside the
-// paper's Tables 2 and 3 (which report e = 1.21, 2.25, 3.00, 4.00).
-void run_paper_all(const PipelineArgs& args) {
-  struct PaperRow {
-    const char* scene;
-    double e, kappa_K, I_K, mu_m, mu_I;  // NaN: not in the paper
-  };
+// The paper's Tables 2 and 3 by eccentricity e = a/b: kappa_K, I_K, mu_m, mu_I.
+struct PaperEstimates {
+  double e, kappa_K, I_K, mu_m, mu_I;
+};
+constexpr PaperEstimates kPaperTables[] = {
+    {1.21, 0.90, 0.25, 0.330, 0.425}, {2.25, 0.70, 0.15, 0.412, 0.528},
+    {3.00, 0.80, 0.18, 0.458, 0.534}, {4.00, 0.86, 0.71, 0.521, 0.625}};
+
+// Several scenes, each into DIR/<scene name or file stem>/, then DIR/comparison.md: the estimates
+// of every scene beside the paper's values for its eccentricity where the paper has them.
+void run_scene_list(const PipelineArgs& args, const std::vector<std::string>& scenes) {
+  std::vector<fs::path> dirs;
+  for (const auto& name : scenes) {
+    const fs::path dir = fs::path(args.out) / fs::path(name).stem();
+    for (const auto& d : dirs)
+      if (d == dir) throw std::runtime_error("--scene: two scenes would share the output folder " + dir.string());
+    dirs.push_back(dir);
+  }
+  for (std::size_t i = 0; i < scenes.size(); ++i) run_one(args, dirs[i], scenes[i]);
   const double na = std::nan("");
-  const PaperRow rows[] = {{"paper-e1.00", 1.00, na, na, na, na},       {"paper-e1.04", 1.04, na, na, na, na},
-                           {"paper-e1.21", 1.21, 0.90, 0.25, 0.330, 0.425}, {"paper-e2.25", 2.25, 0.70, 0.15, 0.412, 0.528},
-                           {"paper-e3.00", 3.00, 0.80, 0.18, 0.458, 0.534}, {"paper-e4.00", 4.00, 0.86, 0.71, 0.521, 0.625}};
-  for (const auto& r : rows) run_one(args, fs::path(args.out) / r.scene, r.scene);
   auto cell = [](double v, double se) {
     if (!std::isfinite(v)) return std::string("-");
     return std::isfinite(se) ? fmt::format("{:.4g} ± {:.2g}", v, se) : fmt::format("{:.4g}", v);
   };
   write_text(fs::path(args.out) / "comparison.md", [&](std::ostream& os) {
-    os << "# The six paper scenes: estimates beside the paper's Tables 2 and 3\n\n"
-       << "Each cell: ours (± standard error) / paper. Produced by `janssen pipeline --scene paper-all --out "
-       << args.out << "`.\n\n| e | kappa_K | I_K | mu_m | mu_I | alpha |\n|---|---|---|---|---|---|\n";
-    for (const auto& r : rows) {
-      const fs::path path = fs::path(args.out) / r.scene / "estimates.json";
-      const nlohmann::json est = read_json(path);
+    os << "# Estimates across scenes, beside the paper's Tables 2 and 3\n\n"
+       << "Each cell: ours (± standard error) / the paper's value for the same eccentricity (\"-\": the paper "
+       << "reports e = 1.21, 2.25, 3.00, 4.00 only). Produced by `janssen pipeline --scene " << args.scene
+       << " --out " << args.out << "`.\n\n| scene | e | particles | kappa_K | I_K | mu_m | mu_I | alpha |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      const fs::path est_path = dirs[i] / "estimates.json", fill_path = dirs[i] / "filling.json";
+      const nlohmann::json est = read_json(est_path), fill = read_json(fill_path);
+      const double e = json_number(fill, "aspect_ratio", fill_path);
+      PaperEstimates paper{e, na, na, na, na};
+      for (const auto& row : kPaperTables)
+        if (std::abs(row.e - e) < 5e-3) paper = row;
       auto ours = [&](const char* key) {
         const std::string se = std::string(key) + "_se";
-        return cell(json_number(est, key, path), est.contains(se) && est[se].is_number() ? est[se].get<double>() : na);
+        return cell(json_number(est, key, est_path),
+                    est.contains(se) && est[se].is_number() ? est[se].get<double>() : na);
       };
-      double paper_alpha = na;
-      if (std::isfinite(r.kappa_K)) paper_alpha = mean_inf(NoiseParameters::from_paper(r.kappa_K, r.I_K, r.mu_m, r.mu_I));
-      os << fmt::format("| {:.2f} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} |\n", r.e, ours("kappa_K"),
-                        cell(r.kappa_K, na), ours("I_K"), cell(r.I_K, na), ours("mu_m"), cell(r.mu_m, na), ours("mu_I"),
-                        cell(r.mu_I, na), ours("alpha"), cell(paper_alpha, na));
+      const double paper_alpha = std::isfinite(paper.kappa_K)
+                                     ? mean_inf(NoiseParameters::from_paper(paper.kappa_K, paper.I_K, paper.mu_m, paper.mu_I))
+                                     : na;
+      os << fmt::format("| {} | {:.2f} | {} | {} / {} | {} / {} | {} / {} | {} / {} | {} / {} |\n",
+                        dirs[i].filename().string(), e, json_number(fill, "particles", fill_path), ours("kappa_K"),
+                        cell(paper.kappa_K, na), ours("I_K"), cell(paper.I_K, na), ours("mu_m"), cell(paper.mu_m, na),
+                        ours("mu_I"), cell(paper.mu_I, na), ours("alpha"), cell(paper_alpha, na));
     }
   });
   std::cout << "comparison: " << (fs::path(args.out) / "comparison.md").string() << "\n";
@@ -337,7 +355,10 @@ void run_paper_all(const PipelineArgs& args) {
 void add_pipeline_command(CLI::App& app) {
   auto args = std::make_shared<PipelineArgs>();
   CLI::App* cmd = app.add_subcommand("pipeline", "fill a silo, measure it, estimate the model and write a report");
-  cmd->add_option("--scene", args->scene, "built-in scene, TOML file, or paper-all (the six paper scenes)")->required();
+  cmd->add_option("--scene", args->scene,
+                  "built-in scene, TOML file, a comma list of these (each into DIR/<name>/, plus DIR/comparison.md), "
+                  "or paper-all (the six paper scenes)")
+      ->required();
   cmd->add_option("--out", args->out, "output folder")->required();
   cmd->add_option("--threads", args->threads, "OpenMP threads of the DEM force loop (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
@@ -345,7 +366,15 @@ void add_pipeline_command(CLI::App& app) {
   cmd->add_flag("--force", args->force, "redo every stage even when its outputs are up to date");
   cmd->callback([args] {
     if (args->scene == "paper-all") {
-      run_paper_all(*args);
+      run_scene_list(*args, {"paper-e1.00", "paper-e1.04", "paper-e1.21", "paper-e2.25", "paper-e3.00", "paper-e4.00"});
+    } else if (args->scene.find(',') != std::string::npos) {
+      std::vector<std::string> scenes;
+      std::stringstream list(args->scene);
+      for (std::string item; std::getline(list, item, ',');) {
+        if (item.empty()) throw std::runtime_error("--scene " + args->scene + ": an empty name in the list");
+        scenes.push_back(item);
+      }
+      run_scene_list(*args, scenes);
     } else {
       run_one(*args, args->out, args->scene);
     }
