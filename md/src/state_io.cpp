@@ -425,4 +425,10 @@ ProfilesRecord read_profiles(const std::string& path) {
   return r;
 }
 
+System system_at_state(const FillingRecord& record, Options engine) {
+  engine.time_step = record.fill.relax_time_step;
+  engine.allow_unstable_time_step = true;
+  return System(record.state, record.material, engine, silo_walls(record.fill.half_width));
+}
+
 }  // namespace janssen::md

@@ -23,8 +23,9 @@ void run(const std::string& line) {
   app.parse(line, false);
 }
 
-fs::path scratch() {
-  const fs::path dir = fs::path(JANSSEN_BINARY_DIR) / "tests" / "scratch_fill_measure";
+// One folder per test case: ctest runs the cases as separate processes, possibly at the same time.
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(JANSSEN_BINARY_DIR) / "tests" / ("scratch_fill_measure_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -40,7 +41,7 @@ std::string slurp(const fs::path& p) {
 }  // namespace
 
 TEST_CASE("fill/measure: the tiny scene fills, measures and exports the estimation's CSV files", "[md][slow]") {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch("tiny");
   const std::string filling = (dir / "filling.h5").string(), profiles = (dir / "profiles.h5").string();
   run("fill --scene tiny --out " + filling);
   REQUIRE(fs::exists(filling));
@@ -74,7 +75,7 @@ TEST_CASE("fill/measure: the tiny scene fills, measures and exports the estimati
 }
 
 TEST_CASE("fill/measure: an unknown scene is an error listing the built-in scenes", "[md]") {
-  const fs::path dir = scratch();
+  const fs::path dir = scratch("unknown_scene");
   CHECK_THROWS_WITH(run("fill --scene nonesuch --out " + (dir / "f.h5").string()),
                     Catch::Contains("nonesuch") && Catch::Contains("paper-e2.25"));
   CHECK(!fs::exists(dir / "f.h5"));

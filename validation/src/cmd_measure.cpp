@@ -43,10 +43,7 @@ void run_measure(const MeasureArgs& args) {
                                          "janssen fill --resume",
                                          args.filling, rec.progress.dropped, rec.fill.particles));
   const Scene scene = parse_scene(rec.scene_text, args.filling + ":/scene", "stored");
-  md::Options engine = scene.engine;
-  engine.time_step = rec.fill.relax_time_step;
-  engine.allow_unstable_time_step = true;  // no step is taken: forces are evaluated at the stored state
-  const md::System sys(rec.state, rec.material, engine, md::silo_walls(rec.fill.half_width));
+  const md::System sys = md::system_at_state(rec, scene.engine);
   md::Measurement m = md::measure(md::make_snapshot(sys), scene.measure);
   if (!scene.measure_wall_contacts) m.wall_contacts.clear();
   if (!scene.measure_sections) m.sections.clear();

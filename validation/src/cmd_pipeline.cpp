@@ -107,10 +107,7 @@ void export_filling(const fs::path& dir, const Scene& scene, const std::string& 
          << format_double(p.b[i] / R) << ',' << format_double(p.angle[i]) << '\n';
   });
 
-  md::Options engine = scene.engine;
-  engine.time_step = rec.fill.relax_time_step;
-  engine.allow_unstable_time_step = true;  // no step is taken: forces at the stored state
-  const md::System sys(rec.state, rec.material, engine, md::silo_walls(rec.fill.half_width));
+  const md::System sys = md::system_at_state(rec, scene.engine);
   write_text(dir / "forces.csv", [&](std::ostream& os) {
     os << "x1,y1,x2,y2,force,kind\n";
     for (const md::Contact& c : sys.contacts()) {

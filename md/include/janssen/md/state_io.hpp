@@ -49,6 +49,11 @@ struct ProfilesRecord {
   std::string source_filling;   // path of the filling.h5 measured
 };
 
+// A System at the stored state of a complete filling, to evaluate its contact forces: the record's
+// silo walls and material, `engine` with the relaxation time step. No step is meant to be taken, so
+// the time-step check is skipped.
+System system_at_state(const FillingRecord& record, Options engine);
+
 void write_profiles(const std::string& path, const ProfilesRecord& record);
 // Reads the scalars, the dimensional and the dimensionless tables back.
 ProfilesRecord read_profiles(const std::string& path);
