@@ -23,3 +23,24 @@ target_include_directories(janssen_hdf5 SYSTEM INTERFACE $<BUILD_INTERFACE:${HDF
 target_link_libraries(janssen_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 target_compile_definitions(janssen_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 install(TARGETS janssen_hdf5 EXPORT JanssenTargets)
+# MPI (optional, OpenMPI from Debian: libopenmpi-dev openmpi-bin): only the `janssen` command line
+# uses it (`mpirun -np P janssen ensemble`, validation/src/ensemble_mpi.cpp). AUTO: used when found.
+set(JANSSEN_WITH_MPI AUTO CACHE STRING "MPI for janssen ensemble: AUTO (when found), ON (required), OFF")
+set_property(CACHE JANSSEN_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+set(JANSSEN_HAVE_MPI OFF)
+if(JANSSEN_WITH_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS C)               # MPI::MPI_C, MPIEXEC_EXECUTABLE
+elseif(JANSSEN_WITH_MPI STREQUAL "AUTO")
+  find_package(MPI QUIET COMPONENTS C)
+elseif(NOT JANSSEN_WITH_MPI STREQUAL "OFF")
+  message(FATAL_ERROR "JANSSEN_WITH_MPI=${JANSSEN_WITH_MPI}: expected AUTO, ON or OFF")
+endif()
+if(MPI_C_FOUND)
+  set(JANSSEN_HAVE_MPI ON)
+  message(STATUS "MPI found (MPI ${MPI_C_VERSION}, ${MPIEXEC_EXECUTABLE}): `mpirun -np P janssen ensemble` spreads realizations over ranks")
+elseif(JANSSEN_WITH_MPI STREQUAL "OFF")
+  message(STATUS "MPI disabled (JANSSEN_WITH_MPI=OFF): janssen ensemble runs on one machine only")
+else()
+  message(STATUS "MPI NOT found: janssen ensemble runs on one machine only and the mpirun test is not registered "
+                 "(install libopenmpi-dev openmpi-bin and reconfigure; -DJANSSEN_WITH_MPI=OFF silences this)")
+endif()

@@ -42,6 +42,16 @@ target_sources(janssen_cli PRIVATE
   src/pipeline_stages.cpp
 )
 target_link_libraries(janssen_cli PRIVATE nlohmann_json::nlohmann_json)
+# `janssen ensemble` (the project's only MPI code is ensemble_mpi.cpp)
+target_sources(janssen_cli PRIVATE
+  src/cmd_ensemble.cpp src/ensemble.cpp src/ensemble_analysis.cpp src/ensemble_mpi.cpp
+)
+target_link_libraries(janssen_cli PRIVATE janssen_random123 Boost::headers)
+if(JANSSEN_HAVE_MPI)
+  set_source_files_properties(src/ensemble_mpi.cpp PROPERTIES COMPILE_DEFINITIONS JANSSEN_HAVE_MPI=1)
+  target_link_libraries(janssen_cli PRIVATE MPI::MPI_C)
+endif()
+install(PROGRAMS report/ensemble_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/janssen)
 target_compile_definitions(janssen_cli PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(PROGRAMS report/make_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/janssen)
 target_include_directories(janssen_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   janssen::cli::register_simulate(app);
   janssen::cli::add_pipeline_command(app);
   janssen::cli::register_estimate(app);
+  janssen::cli::register_ensemble(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

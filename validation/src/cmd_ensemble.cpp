@@ -1,0 +1,211 @@
+// `janssen ensemble --scene NAME|file.toml --realizations R --out DIR [--jobs J] [--threads T]
+//                   [--checkpoint-every S] [--force]`
+// R independent fillings of one scene (seeds in ensemble.hpp), J at a time, each through the
+// resumable fill -> measure -> estimate stages in DIR/realizations/rNNNN/; then the pooled
+// estimation (ensemble_analysis.hpp) and DIR/ensemble.md with figures. Under `mpirun -np P` the
+// realizations are spread over the ranks (rank r runs i = r, r + P, ...; DIR must be on a file
+// system every rank sees) and rank 0 writes the pooled results after all ranks finished: the same
+// files as a local run. docs/ensemble.md.
+#include <sys/wait.h>
+#include <spawn.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "ensemble.hpp"
+#include "ensemble_analysis.hpp"
+#include "ensemble_mpi.hpp"
+#include "janssen_version.hpp"
+#include "scene.hpp"
+
+extern char** environ;
+
+namespace janssen::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EnsembleArgs {
+  std::string scene, out;
+  int realizations = 0;
+  int jobs = 1;
+  int threads = 1;
+  double checkpoint_every = 30;
+  bool force = false;
+};
+
+// The figure script: $JANSSEN_ENSEMBLE_SCRIPT, else the installed copy beside the executable
+// (PREFIX/share/janssen/ensemble_figures.py), else the source tree's.
+fs::path figure_script() {
+  if (const char* env = std::getenv("JANSSEN_ENSEMBLE_SCRIPT")) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path() / ".." / "share" / "janssen" / "ensemble_figures.py";
+    if (fs::exists(installed, ec)) return installed;
+  }
+  return fs::path(JANSSEN_SOURCE_DIR) / "validation" / "report" / "ensemble_figures.py";
+}
+
+// Draws the figures with Debian's python; returns the PNG names present, or sets `note`.
+std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
+  const std::vector<std::string> names = {"fig_ensemble_S.png", "fig_ensemble_KS.png", "fig_ensemble_K.png",
+                                          "fig_ensemble_estimates.png"};
+  std::error_code ec;
+  for (const auto& n : names) fs::remove(out / n, ec);
+  fs::remove(out / "figures_note.txt", ec);
+  const std::string python = "/usr/bin/python3", script = figure_script().string();
+  if (!fs::exists(python, ec)) {
+    note = "No figures: /usr/bin/python3 (Debian's python3 with python3-matplotlib) was not found.";
+    return {};
+  }
+  std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
+                             const_cast<char*>(out.c_str()), nullptr};
+  pid_t pid = 0;
+  int status = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) < 0 ||
+      !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    note = "No figures: the figure script " + script + " failed (its messages are above in the output).";
+    return {};
+  }
+  std::vector<std::string> present;
+  for (const auto& n : names)
+    if (fs::exists(out / n, ec)) present.push_back(n);
+  if (present.empty()) {
+    std::ifstream in(out / "figures_note.txt");
+    std::ostringstream os;
+    os << in.rdbuf();
+    note = os.str().empty() ? "No figures were drawn." : os.str();
+  }
+  return present;
+}
+
+// Per-realization stage times from their stages.json, and the totals of this run.
+void write_timings(const fs::path& out, const EnsembleArgs& a, int ranks, double wall_seconds) {
+  nlohmann::json j;
+  j["jobs"] = a.jobs;
+  j["ranks"] = ranks;
+  j["threads_per_filling"] = a.threads;
+  j["wall_seconds"] = wall_seconds;
+  j["realizations"] = nlohmann::json::array();
+  for (int i = 0; i < a.realizations; ++i) {
+    nlohmann::json r;
+    r["index"] = i;
+    std::ifstream in(realization_dir(out, i) / "stages.json");
+    try {
+      const auto s = nlohmann::json::parse(in);
+      for (const auto& [name, rec] : s.at("stages").items()) {
+        r[name + "_seconds"] = rec.at("seconds");
+        r[name + "_status"] = rec.at("status");
+      }
+    } catch (const std::exception&) {
+      r["status"] = "no stages.json";
+    }
+    j["realizations"].push_back(r);
+  }
+  write_file_atomically(out / "timings.json", true, [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+}
+
+void run_ensemble(const EnsembleArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene base = load_scene(a.scene);
+  bool use_mpi = launched_by_mpi_launcher();
+  if (use_mpi && !built_with_mpi()) {
+    const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+    if (size == nullptr) size = std::getenv("PMI_SIZE");
+    if (size != nullptr && std::atoi(size) > 1) MpiSession refuse(true);  // throws: every rank would run everything
+    use_mpi = false;
+  }
+  MpiSession mpi(use_mpi);
+  const fs::path out(a.out);
+  if (mpi.rank() == 0) fs::create_directories(out / "realizations");
+  mpi.sum(0);  // barrier: the folder exists for every rank
+
+  std::mutex log_mutex;
+  auto log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    std::cout << line << "\n" << std::flush;
+  };
+  EnsembleRunOptions opt;
+  opt.out = out;
+  opt.jobs = a.jobs;
+  opt.threads = a.threads;
+  opt.checkpoint_every = a.checkpoint_every;
+  opt.force = a.force;
+  if (mpi.size() > 1) opt.log_prefix = fmt::format("[rank {}] ", mpi.rank());
+  if (mpi.rank() == 0)
+    log(fmt::format("janssen ensemble: scene {}, {} realizations, {} at a time{}, into {}", base.name, a.realizations, a.jobs,
+                    mpi.size() > 1 ? fmt::format(" on each of {} MPI ranks ({})", mpi.size(), mpi.library_version()) : "",
+                    out.string()));
+  const auto outcomes = run_realizations(base, realizations_of_rank(a.realizations, mpi.rank(), mpi.size()), opt, log);
+  long long failed = 0;
+  for (const auto& o : outcomes) failed += o.ok ? 0 : 1;
+  const long long total_failed = mpi.sum(failed);
+  const long long interrupted = mpi.sum(ensemble_interrupted() ? 1 : 0);
+  const double wall = mpi.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (mpi.rank() != 0) {
+    if (failed > 0) throw std::runtime_error(fmt::format("{} realization(s) of rank {} failed (see above)", failed, mpi.rank()));
+    return;
+  }
+  if (interrupted > 0)
+    throw std::runtime_error(fmt::format("interrupted; {} realization(s) not finished (their fills checkpointed); "
+                                         "rerun the same command to resume",
+                                         total_failed));
+  std::string command = "janssen ensemble --scene " + a.scene + " --realizations " + std::to_string(a.realizations) +
+                        " --out " + a.out + " --jobs " + std::to_string(a.jobs);
+  if (a.threads != 1) command += " --threads " + std::to_string(a.threads);
+  if (mpi.size() > 1) command = fmt::format("mpirun -np {} ", mpi.size()) + command;
+  const EnsembleAnalysisOptions analysis;
+  const EnsembleSummary summary = analyse_ensemble(out, base, a.realizations, analysis);
+  std::string note;
+  const auto figures = draw_figures(out, note);
+  write_ensemble_markdown(out, base, a.realizations, summary, analysis, command, figures, note);
+  write_timings(out, a, mpi.size(), wall);
+  log(fmt::format("janssen ensemble: {} of {} realizations complete ({} estimated), {:.1f} s wall; consistency with the "
+                  "model: {}; report {}",
+                  summary.realizations, a.realizations, summary.estimated, wall,
+                  summary.tested ? (summary.consistent ? "consistent" : "NOT consistent") : "not tested",
+                  (out / "ensemble.md").string()));
+  if (total_failed > 0)
+    throw std::runtime_error(fmt::format("{} realization(s) failed (messages above; output in their log.txt); the "
+                                         "report covers the complete ones",
+                                         total_failed));
+}
+
+}  // namespace
+
+void register_ensemble(CLI::App& app) {
+  auto args = std::make_shared<EnsembleArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "ensemble", "R independent fillings of one scene (J at a time, or over MPI ranks), pooled estimates and a report");
+  cmd->add_option("--scene", args->scene, "built-in scene name or a TOML scene file")->required();
+  cmd->add_option("--realizations", args->realizations, "number R of fillings (realization i has a seed derived from "
+                                                        "the scene's seed and i)")
+      ->required()
+      ->check(CLI::Range(1, 9999));
+  cmd->add_option("--out", args->out, "output folder (on a file system every MPI rank sees)")->required();
+  cmd->add_option("--jobs", args->jobs, "fillings run at a time on this machine (per MPI rank; default 1)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", args->threads, "OpenMP threads of each filling (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--force", args->force, "redo every realization even when it is up to date");
+  cmd->callback([args] { run_ensemble(*args); });
+}
+
+}  // namespace janssen::cli
