@@ -38,3 +38,29 @@ add_test(NAME pipeline_scene_list_writes_a_comparison
     $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_output.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_list
     ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-disks.toml)
 set_tests_properties(pipeline_scene_list_writes_a_comparison PROPERTIES LABELS "validation;pipeline" TIMEOUT 600)
+
+# `janssen ensemble` (docs/ensemble.md): seeds, scenes, rank split and the statistics (unit), then
+# the tiny scene end to end: 3 realizations 2 at a time and a rerun that redoes nothing; with
+# `mpiexec -np 2` (identical files); an interrupted realization resumed from its checkpoint; the
+# report without matplotlib.
+janssen_add_catch_test(test_ensemble SOURCES test_ensemble.cpp LIBS janssen_cli LABELS validation)
+set(_ens ${CMAKE_CURRENT_BINARY_DIR}/ensemble_tiny)
+add_test(NAME ensemble_tiny_local_runs_and_reruns_nothing
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.py local $<TARGET_FILE:janssen_cli_main> ${_ens}/local)
+set_tests_properties(ensemble_tiny_local_runs_and_reruns_nothing PROPERTIES LABELS "validation;ensemble" TIMEOUT 300
+  FIXTURES_SETUP ensemble_tiny)
+add_test(NAME ensemble_resumes_an_interrupted_realization
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.py resume $<TARGET_FILE:janssen_cli_main> ${_ens}/local ${_ens}/resume)
+set_tests_properties(ensemble_resumes_an_interrupted_realization PROPERTIES LABELS "validation;ensemble" TIMEOUT 300
+  FIXTURES_REQUIRED ensemble_tiny)
+add_test(NAME ensemble_report_without_matplotlib
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.py nofigures $<TARGET_FILE:janssen_cli_main> ${_ens}/local ${_ens}/nofigures
+    ${CMAKE_CURRENT_SOURCE_DIR}/no_matplotlib)
+set_tests_properties(ensemble_report_without_matplotlib PROPERTIES LABELS "validation;ensemble" TIMEOUT 120
+  FIXTURES_REQUIRED ensemble_tiny)
+if(JANSSEN_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME ensemble_mpi_two_ranks_match_the_local_run
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.py mpi $<TARGET_FILE:janssen_cli_main> ${MPIEXEC_EXECUTABLE} ${_ens}/local ${_ens}/mpi)
+  set_tests_properties(ensemble_mpi_two_ranks_match_the_local_run PROPERTIES LABELS "validation;ensemble;mpi" TIMEOUT 300
+    FIXTURES_REQUIRED ensemble_tiny)
+endif()
