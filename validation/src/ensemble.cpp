@@ -200,7 +200,11 @@ RealizationOutcome run_one(const Scene& base, int index, const EnsembleRunOption
         if (g_signal != 0) throw;
         nlohmann::json j;
         j["termination"] = "failure";
-        j["message"] = std::string("janssen estimate failed: ") + e.what();
+        std::string reason;  // the child's last error line, else the failed command
+        std::ifstream in(log_file);
+        for (std::string line; std::getline(in, line);)
+          if (line.rfind("janssen: error: ", 0) == 0) reason = line.substr(16);
+        j["message"] = "janssen estimate failed: " + (reason.empty() ? std::string(e.what()) : reason);
         write_file_atomically(estimates, true, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
         say("estimation failed (recorded in estimates.json; see log.txt)");
       }

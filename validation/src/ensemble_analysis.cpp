@@ -175,8 +175,11 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
       }
     }
     r.estimated = r.estimates.value("termination", std::string("failure")) != "failure";
-    r.wall = read_wall_csv(dir / "wall.csv");
-    r.sections = read_section_csv(dir / "section.csv");
+    // The tables as measured, not validated: a slightly negative S near the top (which makes
+    // `janssen estimate` refuse the realization) still belongs to the S(x) functions.
+    EstimationInput in = read_profiles_input(dir / "profiles.h5");
+    r.wall = std::move(in.wall);
+    r.sections = std::move(in.sections);
     r.measurement = md::read_profiles((dir / "profiles.h5").string()).measurement;
     r.relaxed = md::read_filling((dir / "filling.h5").string()).progress.relaxed;
     if (r.sections.x.empty()) throw std::runtime_error((dir / "section.csv").string() + ": no cross-sections");
@@ -184,7 +187,10 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
   }
   if (reals.empty()) throw std::runtime_error("janssen ensemble: no complete realization in " + out.string());
   sum.realizations = int(reals.size());
-  for (const auto& r : reals) sum.estimated += r.estimated ? 1 : 0;
+  for (const auto& r : reals) {
+    sum.estimated += r.estimated ? 1 : 0;
+    if (!r.estimated) sum.unestimated.emplace_back(r.index, r.estimates.value("message", std::string("no estimates")));
+  }
 
   // Pooled estimates.
   for (const char* name : kParameters) {
@@ -218,19 +224,25 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
   if (have_model && !xs.empty()) model_S = estimation::predict(kappa_K, I_K, mu_m, mu_I, xs, opt.h);
 
   // Windowed K S and K on common window starts.
+  // A realization whose data moving_averages refuses (e.g. S < 0 in a section) is left out of them.
   std::vector<estimation::WindowSeries> windows;
+  std::vector<int> window_index;  // realization index of each entry of windows
   std::string window_note;
   if (sum.x_hi - sum.x_lo >= opt.h) {
     estimation::MovingAverageOptions mo;
     mo.x_begin = sum.x_lo;
     mo.x_end = sum.x_hi;
     mo.step_fraction = opt.step_fraction;
-    try {
-      for (const auto& r : reals) windows.push_back(estimation::moving_averages(r.wall, r.sections, opt.h, mo));
-    } catch (const std::exception& e) {
-      windows.clear();
-      window_note = std::string("no K S and K functions: ") + e.what();
+    for (const auto& r : reals) {
+      try {
+        windows.push_back(estimation::moving_averages(r.wall, r.sections, opt.h, mo));
+        window_index.push_back(r.index);
+      } catch (const std::exception& e) {
+        window_note += (window_note.empty() ? "" : "; ") + realization_label(r.index) +
+                       " left out of the K S and K functions: " + e.what();
+      }
     }
+    if (windows.empty()) window_note = "no K S and K functions: " + window_note;
   } else {
     window_note = fmt::format("no K S and K functions: common depth range [{:.3g}, {:.3g}] shorter than h = {}",
                               sum.x_lo, sum.x_hi, opt.h);
@@ -309,7 +321,7 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
     }
   });
   write_text(out / "functions_windows.csv", [&](std::ostream& os) {
-    os << "x_begin,x,KS_mean,KS_sd,KS_model_mean,KS_model_sd,K_mean,K_sd,K_model_mean,K_model_sd\n";
+    os << "x_begin,x,n,KS_mean,KS_sd,KS_model_mean,KS_model_sd,K_mean,K_sd,K_model_mean,K_model_sd\n";
     for (std::size_t k = 0; k < wx.size(); ++k) {
       std::vector<double> ks, kk;
       for (const auto& w : windows) {
@@ -317,7 +329,7 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
         kk.push_back(w.K[k]);
       }
       const double mks = mean_of(ks), mkk = mean_of(kk);
-      os << num(wx[k]) << ',' << num(wx[k] + opt.h / 2) << ',' << num(mks) << ',' << num(sd_of(ks, mks)) << ','
+      os << num(wx[k]) << ',' << num(wx[k] + opt.h / 2) << ',' << ks.size() << ',' << num(mks) << ',' << num(sd_of(ks, mks)) << ','
          << num(column(model_W.normal_mean, k)) << ',' << num(column(model_W.normal_sd, k)) << ',' << num(mkk) << ','
          << num(sd_of(kk, mkk)) << ',' << num(column(model_W.K_mean, k)) << ',' << num(column(model_W.K_sd, k)) << '\n';
     }
@@ -331,7 +343,7 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
     os << "realization,x,KS,K\n";
     for (std::size_t r = 0; r < windows.size(); ++r)
       for (std::size_t k = 0; k < wx.size(); ++k)
-        os << reals[r].index << ',' << num(wx[k] + opt.h / 2) << ',' << num(windows[r].normal[k]) << ','
+        os << window_index[r] << ',' << num(wx[k] + opt.h / 2) << ',' << num(windows[r].normal[k]) << ','
            << num(windows[r].K[k]) << '\n';
   });
   write_text(out / "consistency.csv", [&](std::ostream& os) {
@@ -402,6 +414,10 @@ void write_ensemble_markdown(const fs::path& out, const Scene& base, int count, 
       os << "\nMissing (not complete):";
       for (int i : sum.missing) os << ' ' << realization_label(i);
       os << "\n";
+    }
+    if (sum.estimated < sum.realizations) {
+      os << "\nWithout estimates (left out of the pooled estimates, kept in the S(x) functions):\n\n";
+      for (const auto& [index, message] : sum.unestimated) os << "- " << realization_label(index) << ": " << message << "\n";
     }
     os << "\n## Pooled estimates\n\nmean over the realizations, between-realization sd, SE = sd / sqrt(n), rms of the "
        << "per-realization (jackknife) SEs, and Cochran's Q with p = P(chi2(n-1) >= Q): a small p says the realizations "

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scene.hpp"
@@ -62,6 +63,7 @@ struct EnsembleSummary {
   int realizations = 0;  // analysed (complete) realizations
   int estimated = 0;     // of those, with estimates
   std::vector<int> missing;  // indices < count without a complete realization
+  std::vector<std::pair<int, std::string>> unestimated;  // complete, estimation failed: index, message
   std::vector<PooledEstimate> pooled;
   std::vector<DepthTest> tests;
   double x_lo = 0, x_hi = 0;  // common depth range of the sections
