@@ -133,8 +133,18 @@ void run_ensemble(const EnsembleArgs& a) {
   }
   MpiSession mpi(use_mpi);
   const fs::path out(a.out);
-  if (mpi.rank() == 0) fs::create_directories(out / "realizations");
-  mpi.sum(0);  // barrier: the folder exists for every rank
+  std::string mkdir_error;
+  if (mpi.rank() == 0) {
+    try {
+      fs::create_directories(out / "realizations");
+    } catch (const std::exception& e) {
+      mkdir_error = e.what();
+    }
+  }
+  // A barrier (the folder exists for every rank), and every rank stops if rank 0 could not make it.
+  if (mpi.sum(mkdir_error.empty() ? 0 : 1) > 0)
+    throw std::runtime_error("--out " + a.out + ": cannot create the folder" +
+                             (mkdir_error.empty() ? std::string(" (on rank 0)") : ": " + mkdir_error));
 
   std::mutex log_mutex;
   auto log = [&](const std::string& line) {
@@ -158,10 +168,7 @@ void run_ensemble(const EnsembleArgs& a) {
   const long long total_failed = mpi.sum(failed);
   const long long interrupted = mpi.sum(ensemble_interrupted() ? 1 : 0);
   const double wall = mpi.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  if (mpi.rank() != 0) {
-    if (failed > 0) throw std::runtime_error(fmt::format("{} realization(s) of rank {} failed (see above)", failed, mpi.rank()));
-    return;
-  }
+  if (mpi.rank() != 0) return;  // its failures are logged above; rank 0 exits non-zero for them
   if (interrupted > 0)
     throw std::runtime_error(fmt::format("interrupted; {} realization(s) not finished (their fills checkpointed); "
                                          "rerun the same command to resume",

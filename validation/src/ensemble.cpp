@@ -85,6 +85,7 @@ std::vector<int> realizations_of_rank(int count, int rank, int size) {
 namespace {
 
 std::atomic<int> g_signal{0};
+std::mutex g_hdf5_mutex;  // Debian's serial HDF5 is not thread-safe: one reader at a time
 constexpr int kMaxChildren = 256;
 std::atomic<pid_t> g_children[kMaxChildren];
 
@@ -173,6 +174,7 @@ RealizationOutcome run_one(const Scene& base, int index, const EnsembleRunOption
       bool resume = false;
       if (fs::exists(checkpoint) && !opt.force) {
         try {
+          std::lock_guard<std::mutex> lock(g_hdf5_mutex);
           resume = md::read_filling(checkpoint.string()).scene_text == text;
         } catch (const std::exception&) {
           resume = false;  // unreadable checkpoint: start over
