@@ -147,6 +147,8 @@ void EnsembleAnalysisOptions::validate() const {
   };
   positive("h", h);
   positive("grid", grid);
+  if (!(std::isfinite(bottom_layer) && bottom_layer >= 0))
+    throw std::invalid_argument(fmt::format("EnsembleAnalysisOptions::validate: bottom_layer = {}: expected finite >= 0", bottom_layer));
   if (!(step_fraction > 0 && step_fraction <= 1))
     throw std::invalid_argument(fmt::format("EnsembleAnalysisOptions::validate: step_fraction = {}: expected in (0, 1]", step_fraction));
   if (!(alpha > 0 && alpha < 1))
@@ -258,13 +260,19 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
   estimation::Predictions model_W;
   if (have_model && !wx.empty()) model_W = estimation::predict(kappa_K, I_K, mu_m, mu_I, wx_pos, opt.h);
 
-  // Consistency tests at x = 1, 2, ... inside the common range (else its middle).
+  // Consistency tests at x = 1, 2, ... <= x_hi - bottom_layer (else the grid point nearest the
+  // middle of [x_lo, max(x_lo, x_hi - bottom_layer)]).
   std::vector<std::size_t> test_idx;
-  for (std::size_t k = 0; k < xs.size(); ++k) {
-    const double ratio = xs[k];
-    if (std::abs(ratio - std::round(ratio)) < 1e-9 && ratio >= 1) test_idx.push_back(k);
+  const double x_test_max = sum.x_hi - opt.bottom_layer;
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (std::abs(xs[k] - std::round(xs[k])) < 1e-9 && xs[k] >= 1 && xs[k] <= x_test_max + 1e-9) test_idx.push_back(k);
+  if (test_idx.empty() && !xs.empty()) {
+    const double mid = 0.5 * (sum.x_lo + std::max(sum.x_lo, x_test_max));
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < xs.size(); ++k)
+      if (std::abs(xs[k] - mid) < std::abs(xs[best] - mid)) best = k;
+    test_idx.push_back(best);
   }
-  if (test_idx.empty() && !xs.empty()) test_idx.push_back(xs.size() / 2);
   if (reals.size() < 2) {
     sum.note = "fewer than 2 realizations: no between-realization spread";
   } else if (!have_model) {
@@ -381,6 +389,7 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
                            {"cochran_p", jnum(p.cochran_p)}};
   j["depth_range"] = {jnum(sum.x_lo), jnum(sum.x_hi)};
   j["window_h"] = opt.h;
+  j["bottom_layer"] = opt.bottom_layer;
   nlohmann::json tests = nlohmann::json::array();
   for (const auto& t : sum.tests)
     tests.push_back({{"x", t.x}, {"n", t.n}, {"mean", jnum(t.mean)}, {"sd", jnum(t.sd)}, {"model_mean", jnum(t.model_mean)},
@@ -428,7 +437,8 @@ void write_ensemble_markdown(const fs::path& out, const Scene& base, int count, 
          << g(p.rms_within_se, 3) << " | " << g(p.sd / p.rms_within_se, 3) << " | " << g(p.cochran_q, 3) << " | "
          << g(p.cochran_p, 3) << " |\n";
     os << "\n## Is the spread between fillings the model's?\n\n"
-       << "At each test depth, the mean and variance of S(x) over the realizations against the model's E S and Var S at "
+       << "At each test depth x = 1, 2, ... above the floor's boundary layer (the deepest " << opt.bottom_layer
+       << " R, left out as in the Janssen fit), the mean and variance of S(x) over the realizations against the model's E S and Var S at "
        << "the pooled estimates: z = (mean - E S) / sqrt(Var S / n), T = (n - 1) s^2 / Var S ~ chi2(n - 1) (normal "
        << "approximation of S). Bonferroni over the " << 2 * sum.tests.size() << " tests: overall false-alarm rate "
        << opt.alpha << ", per test p < " << g(sum.tests.empty() ? kNaN : opt.alpha / (2.0 * double(sum.tests.size())), 3)

@@ -10,7 +10,7 @@
 //   (p = P(chi2 >= Q)).
 //
 // Consistency of S(x) across realizations with the model at the pooled estimates: at each test
-// depth x_k, with the n values S_i(x_k), their mean S and variance s^2, and the model's E S(x_k),
+// depth x_k (1, 2, ... above the floor's boundary layer), with the n values S_i(x_k), their mean S and variance s^2, and the model's E S(x_k),
 // Var S(x_k):
 //   z_k = (S - E S) / sqrt(Var S / n)        ~ N(0, 1),        two-sided p;
 //   T_k = (n - 1) s^2 / Var S                ~ chi2(n - 1),    two-sided p = 2 min(F(T), 1 - F(T))
@@ -56,6 +56,9 @@ struct EnsembleAnalysisOptions {
   double step_fraction = 0.05;  // window starts every step_fraction h
   double grid = 0.05;           // depth step of the S(x) functions (units of R)
   double alpha = 0.05;          // false-alarm rate of the consistency test (Bonferroni family)
+  // Test depths are x = 1, 2, ... <= (deepest common section) - bottom_layer: the floor's boundary
+  // layer, which the Janssen fit also leaves out (JanssenFitOptions::bottom_layer, same default).
+  double bottom_layer = 2.0;
   void validate() const;        // std::invalid_argument naming the field
 };
 
