@@ -56,7 +56,8 @@ void CrossSections::validate() const {
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || x[i] < 0) bad_entry(fn, "x", i, x[i], "a finite depth >= 0");
     if (i > 0 && !(x[i] > x[i - 1])) bad_entry(fn, "x", i, x[i], "depths strictly increasing");
-    if (!(std::isfinite(S[i]) && S[i] >= 0)) bad_entry(fn, "S", i, S[i], "a finite stress >= 0");
+    // S may be slightly negative at the top surface (a measured average over few contacts).
+    if (!std::isfinite(S[i])) bad_entry(fn, "S", i, S[i], "a finite stress");
   }
 }
 

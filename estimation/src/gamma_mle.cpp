@@ -25,6 +25,9 @@ LogGammaP log_gamma_p(double a, double z) {
   const char* fn = "janssen::estimation::log_gamma_p";
   check::positive(fn, "shape", a);
   check::positive(fn, "z", z);
+  // Far in the upper tail P = 1 - Q with Q < 1e-40: log P and its derivatives are O(Q (1 + log z)^2),
+  // zero in double precision, and the series below would need more than z terms.
+  if (z > a + 1 && boost::math::gamma_q(a, z) < 1e-40) return LogGammaP{0, 0, 0, 0, 0, 0};
   // t_n = z^n / Gamma(a + n + 1), scaled by 1/t_0; weights w_n = t_n / sum t.
   // psi_n = digamma(a + n + 1), psi1_n = trigamma(a + n + 1) by upward recurrence.
   long double sum = 0, s_n = 0, s_nn = 0, s_psi = 0, s_psi2 = 0, s_psi1 = 0, s_npsi = 0;

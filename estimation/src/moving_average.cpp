@@ -44,6 +44,16 @@ class SectionIntegral {
 
 }  // namespace
 
+double nonnegative_stress_depth(const CrossSections& sections) {
+  sections.validate();
+  std::size_t j = sections.size();
+  while (j > 0 && sections.S[j - 1] >= 0) --j;
+  if (j == sections.size())
+    throw std::domain_error("janssen::estimation::nonnegative_stress_depth: the deepest cross-section has S = " +
+                            check::format_value(sections.S.back()) + " < 0; K = normal / S is undefined");
+  return sections.x[j];
+}
+
 WindowSeries moving_averages(const WallContacts& wall, const CrossSections& sections, double h,
                              const MovingAverageOptions& options) {
   const char* fn = "janssen::estimation::moving_averages";
@@ -51,7 +61,7 @@ WindowSeries moving_averages(const WallContacts& wall, const CrossSections& sect
   options.validate();
   wall.validate();
   sections.validate();
-  const double a0 = options.x_begin < 0 ? sections.x.front() : options.x_begin;
+  const double a0 = options.x_begin < 0 ? nonnegative_stress_depth(sections) : options.x_begin;
   const double a1 = options.x_end < 0 ? sections.x.back() : options.x_end;
   if (a0 < sections.x.front() || a1 > sections.x.back())
     throw std::invalid_argument(std::string(fn) + ": depth range [" + check::format_value(a0) + ", " +

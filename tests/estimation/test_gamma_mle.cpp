@@ -136,3 +136,18 @@ TEST_CASE("gamma MLE: bad input throws std::invalid_argument naming the problem"
   o.detection_limit = 5;
   CHECK_THROWS_AS(fit_gamma({1.0, 2.0}, o), std::invalid_argument);
 }
+
+TEST_CASE("log_gamma_p: far in the upper tail log P and its derivatives vanish without a series", "[estimation]") {
+  // A censored fit can try rate x detection limit ~ 1e12 (seen on a 40-particle filling).
+  const LogGammaP far = log_gamma_p(2.0, 7.6e11);
+  CHECK(far.value == 0.0);
+  CHECK(far.d_shape == 0.0);
+  CHECK(far.d_z_z == 0.0);
+  // Just below the switch (Q(2, z) ~ 1e-40 at z ~ 97) the series gives 0 up to its cancellation
+  // error: value = a log z - z - lgamma(a + 1) + log(sum) cancels terms of size ~ 400 (eps x 400
+  // ~ 1e-13), the derivatives cancel terms of size ~ 1-5 (1e-14).
+  const LogGammaP near = log_gamma_p(2.0, 95.0);
+  CHECK(std::abs(near.value) < 1e-12);
+  CHECK(std::abs(near.d_z) < 1e-14);
+  CHECK(std::abs(near.d_shape) < 1e-14);
+}

@@ -1,6 +1,7 @@
 // Step 1: moving averages over windows of length h.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "janssen/estimation/moving_average.hpp"
@@ -96,4 +97,25 @@ TEST_CASE("moving averages: invalid data and options throw naming the culprit", 
   unsorted.add(1.0, 1.0);
   unsorted.add(0.5, 1.0);
   CHECK_THROWS_WITH(moving_averages(w, unsorted, 0.5), Catch::Contains("strictly increasing"));
+}
+
+TEST_CASE("moving averages: by default the windows start below the last section with S < 0", "[estimation]") {
+  // A measured S can dip below 0 at the top surface; K = normal / S needs S > 0.
+  CrossSections s = linear_sections();
+  s.S[1] = -0.016;
+  CHECK_NOTHROW(s.validate());
+  CHECK(nonnegative_stress_depth(s) == 0.5);
+  CHECK(nonnegative_stress_depth(linear_sections()) == 0.0);  // S(0) = 0 at the surface is kept
+  WallContacts w;
+  w.add(0.6, Side::left, 1.0, 0.3);
+  w.add(1.2, Side::right, 0.5, 0.1);
+  const WindowSeries ws = moving_averages(w, s, 0.5);
+  REQUIRE(ws.size() == 3);  // [0.5, 1), [1, 1.5), [1.5, 2)
+  CHECK(ws.x_begin[0] == 0.5);
+  CHECK(ws.S[0] == Approx(0.75).epsilon(1e-15));
+  CrossSections deep_negative = linear_sections();
+  deep_negative.S.back() = -1e-3;
+  CHECK_THROWS_AS(nonnegative_stress_depth(deep_negative), std::domain_error);
+  deep_negative.S.back() = std::nan("");
+  CHECK_THROWS_WITH(deep_negative.validate(), Catch::Contains("S[8]"));
 }

@@ -137,7 +137,6 @@ janssen::estimation::CrossSections read_section_csv(const std::filesystem::path&
     if (x < 0) t.fail(r, "x", t.text(r, "x") + " is negative: a depth below the top surface must be >= 0");
     if (r > 0 && !(x > s.x.back())) t.fail(r, "x", t.text(r, "x") + " does not increase: depths must be strictly increasing");
     const double S = t.number(r, "S");
-    if (S < 0) t.fail(r, "S", t.text(r, "S") + " is negative: a vertical stress must be >= 0");
     s.add(x, S);
   }
   if (s.size() < 2) throw std::runtime_error(path.string() + ": only one cross-section; at least 2 are needed");

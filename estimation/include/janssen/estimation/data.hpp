@@ -27,7 +27,9 @@ struct WallContacts {
   void validate() const;
 };
 
-// Cross-sections: depths strictly increasing, S finite >= 0.
+// Cross-sections: depths strictly increasing, S finite. A measured S can be slightly negative near
+// the top surface (few contacts cross the cut, residual motion); the window averages start below
+// the last section with S < 0 (moving_average.hpp).
 struct CrossSections {
   std::vector<double> x;
   std::vector<double> S;

@@ -18,10 +18,15 @@
 
 namespace janssen::estimation {
 
+// Depth of the first cross-section from which every deeper section has S >= 0 (the first section
+// when none is negative). Throws std::domain_error when the deepest section has S < 0.
+double nonnegative_stress_depth(const CrossSections& sections);
+
 struct MovingAverageOptions {
   // Depth range covered by the windows; windows start at x_begin + i * step and end <= x_end.
-  // A negative x_begin / x_end means "the first / last cross-section depth" (the default): S is
-  // only known between the first and the last section.
+  // A negative x_begin means nonnegative_stress_depth(sections), a negative x_end the last section
+  // (the defaults): S is only known between the first and the last section, and K = normal / S
+  // needs S > 0 over each window.
   double x_begin = -1.0;
   double x_end = -1.0;
   // Distance between window starts as a fraction of h. 1 (the default) gives non-overlapping,
