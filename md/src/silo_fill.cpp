@@ -52,6 +52,9 @@ void SiloFillOptions::validate() const {
   require(nonneg(relax_min_time), "relax_min_time", relax_min_time, "a finite value >= 0 [s]");
   require(pos(relax_max_time) && relax_max_time >= relax_min_time, "relax_max_time", relax_max_time,
           "a finite value > 0 and >= relax_min_time [s]");
+  require(pos(sleep_depth), "sleep_depth", sleep_depth, "a finite value > 0 (units of a)");
+  require(pos(sleep_ke), "sleep_ke", sleep_ke, "a finite value > 0 [J]");
+  require(pos(sleep_force_ratio), "sleep_force_ratio", sleep_force_ratio, "a finite value > 0");
   require(threads >= 1, "threads", double(threads), "at least 1");
   // The drip must fit between the walls: the release point needs 2a of room.
   const double a = std::sqrt(ab_product * aspect);
@@ -119,10 +122,31 @@ struct SiloFill::Impl {
     if (p.size() > 0) mean_force_ratio /= double(p.size());
   }
 
-  void drop() {
+  // Highest particle point (the floor y = 0 when empty).
+  double top() const {
     const Particles& p = sys.particles();
-    double top = 0;  // floor at y = 0
-    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]));
+    double t = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) t = std::max(t, p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]));
+    return t;
+  }
+
+  // The sleep rule of SiloFillOptions::sleep (state only, no history).
+  void put_to_sleep() {
+    const Particles& p = sys.particles();
+    const double below = top() - opt.sleep_depth * a, g = sys.material().gravity;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (sys.sleeping(i) || !(p.y[i] < below)) continue;
+      const double e = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
+      if (e < opt.sleep_ke && std::hypot(p.fx[i], p.fy[i]) < opt.sleep_force_ratio * p.mass[i] * g) {
+        sys.set_sleeping(i, true);
+        ++prog.slept;
+      }
+    }
+    prog.sleeping = sys.sleeping_count();
+  }
+
+  void drop() {
+    const double top = this->top();
     using rng = r123::Philox4x64;
     const rng::key_type key = {{opt.seed, streams::silo_drop}};
     const rng::ctr_type c0 = {{prog.dropped, 0, 0, 0}}, c1 = {{prog.dropped, 1, 0, 0}};
@@ -143,6 +167,8 @@ struct SiloFill::Impl {
   }
 
   void start_relaxation() {
+    sys.wake_all();
+    prog.sleeping = 0;
     sys.set_options(engine_for(engine, opt, opt.relax_time_step));
     if (!opt.keep_velocities_at_restart)
       for (std::size_t i = 0; i < sys.size(); ++i) sys.set_velocity(i, 0, 0, 0);
@@ -179,6 +205,8 @@ struct SiloFill::Impl {
         if (prog.dropped < opt.particles) drop();
         else start_relaxation();
       }
+      if (opt.sleep && prog.phase == FillPhase::dropping) put_to_sleep();
+      else prog.sleeping = sys.sleeping_count();
     } else {
       const double since = prog.time - prog.relax_start_time;
       const bool quiet =

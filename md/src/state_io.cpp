@@ -1,5 +1,6 @@
 #include "janssen/md/state_io.hpp"
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <functional>
@@ -156,6 +157,10 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.attr("/parameters/fill", "allow_unstable_time_step", std::int64_t(r.fill.allow_unstable_time_step));
     f.attr("/parameters/fill", "keep_velocities_at_restart", std::int64_t(r.fill.keep_velocities_at_restart));
     f.attr("/parameters/fill", "relax_quench", std::int64_t(r.fill.relax_quench));
+    f.attr("/parameters/fill", "sleep", std::int64_t(r.fill.sleep));
+    f.attr("/parameters/fill", "sleep_depth", r.fill.sleep_depth);
+    f.attr("/parameters/fill", "sleep_ke", r.fill.sleep_ke);
+    f.attr("/parameters/fill", "sleep_force_ratio", r.fill.sleep_force_ratio);
     f.create_group("/parameters/material");
     for (const auto& m : material_fields) f.attr("/parameters/material", m.name, r.material.*(m.member));
 
@@ -166,6 +171,9 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.attr("/state", "steps", std::int64_t(s.steps));
     f.attr("/state/particles", "count", std::int64_t(s.particles.size()));
     for (const auto& c : particle_columns) f.write("/state/particles/" + std::string(c.name), s.particles.*(c.member));
+    std::vector<std::uint8_t> sleeping = s.sleeping;
+    sleeping.resize(s.particles.size(), 0);  // empty State::sleeping: all awake
+    f.write("/state/particles/sleeping", sleeping);
 
     const std::size_t nc = s.contacts.size();
     std::vector<std::uint8_t> kind(nc);
@@ -202,6 +210,8 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.attr("/progress", "mean_force_ratio", p.mean_force_ratio);
     f.attr("/progress", "quiet_checks", std::int64_t(p.quiet_checks));
     f.attr("/progress", "quenches", std::int64_t(p.quenches));
+    f.attr("/progress", "sleeping", std::int64_t(p.sleeping));
+    f.attr("/progress", "slept", std::int64_t(p.slept));
   });
 }
 
@@ -227,6 +237,13 @@ FillingRecord read_filling(const std::string& path) {
   r.fill.allow_unstable_time_step = f.attr_int("/parameters/fill", "allow_unstable_time_step") != 0;
   r.fill.keep_velocities_at_restart = f.attr_int("/parameters/fill", "keep_velocities_at_restart") != 0;
   r.fill.relax_quench = f.attr_int("/parameters/fill", "relax_quench") != 0;
+  // Sleeping keys were added later: files without them filled with sleeping off (the defaults).
+  if (f.has_attr("/parameters/fill", "sleep")) {
+    r.fill.sleep = f.attr_int("/parameters/fill", "sleep") != 0;
+    r.fill.sleep_depth = f.attr_double("/parameters/fill", "sleep_depth");
+    r.fill.sleep_ke = f.attr_double("/parameters/fill", "sleep_ke");
+    r.fill.sleep_force_ratio = f.attr_double("/parameters/fill", "sleep_force_ratio");
+  }
   for (const auto& m : material_fields) r.material.*(m.member) = f.attr_double("/parameters/material", m.name);
 
   State& s = r.state;
@@ -243,6 +260,13 @@ FillingRecord read_filling(const std::string& path) {
       throw std::runtime_error(path + ": /state/particles/" + c.name + " has " +
                                std::to_string((s.particles.*(c.member)).size()) + " entries, expected " +
                                std::to_string(n));
+  }
+  if (f.exists("/state/particles/sleeping")) {  // absent in older files: all awake
+    const auto sl = f.read_u8("/state/particles/sleeping");
+    if (sl.size() != n)
+      throw std::runtime_error(path + ": /state/particles/sleeping has " + std::to_string(sl.size()) +
+                               " entries, expected " + std::to_string(n));
+    if (std::any_of(sl.begin(), sl.end(), [](std::uint8_t v) { return v != 0; })) s.sleeping = sl;
   }
   const auto nc = std::size_t(f.attr_int("/state/contacts", "count"));
   const auto kind = f.read_u8("/state/contacts/kind");
@@ -277,6 +301,8 @@ FillingRecord read_filling(const std::string& path) {
   p.mean_force_ratio = f.attr_double("/progress", "mean_force_ratio");
   p.quiet_checks = std::uint64_t(f.attr_int("/progress", "quiet_checks"));
   p.quenches = std::uint64_t(f.attr_int("/progress", "quenches"));
+  if (f.has_attr("/progress", "sleeping")) p.sleeping = std::uint64_t(f.attr_int("/progress", "sleeping"));
+  if (f.has_attr("/progress", "slept")) p.slept = std::uint64_t(f.attr_int("/progress", "slept"));
   return r;
 }
 

@@ -76,6 +76,20 @@ struct System::Impl {
 
   std::vector<double> thread_max;  // per-thread scratch
 
+  // Sleeping particles (System::set_sleeping). The lists below follow asleep and the pair list;
+  // activity_valid = false after either changes.
+  std::vector<std::uint8_t> asleep;        // per particle, 1 = asleep
+  std::size_t sleepers = 0;
+  std::uint64_t wakes = 0;                 // engine wakes (diagnostics)
+  bool activity_valid = false;
+  std::vector<std::uint32_t> awake;        // awake particles, ascending
+  std::vector<std::uint32_t> active;       // pairs with an awake particle, ascending
+  std::vector<std::uint32_t> border;       // sleeping particles with an awake Verlet partner, ascending
+  std::vector<std::uint8_t> pair_frozen;   // pair of two sleepers whose at-rest force is in pair_force
+  std::vector<std::uint8_t> walls_frozen;  // sleeper whose at-rest wall views are in wall_view
+  std::vector<std::uint8_t> wake_flag;     // per border entry
+  std::vector<double> wake_fx, wake_fy, wake_t;  // per border entry: the net force now
+
   void check_time_step() const {
     if (options.allow_unstable_time_step) return;
     const double limit = options.max_time_step_fraction * contact_time();
@@ -189,6 +203,9 @@ struct System::Impl {
       std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
       for (std::size_t k = 0; k < np; ++k) rev_pair[fill[pair_j[k]]++] = static_cast<std::uint32_t>(k);
     }
+    pair_frozen.assign(np, 0);  // the pair views were reset: sleeping pairs are re-evaluated at rest
+    std::fill(walls_frozen.begin(), walls_frozen.end(), std::uint8_t(0));
+    activity_valid = false;
     x_build = p.x;
     y_build = p.y;
     max_disp2 = 0;
@@ -281,6 +298,86 @@ struct System::Impl {
     t_out = t;
   }
 
+  // Net force on q from the stored pair forces (fresh or frozen), gravity and the wall views, in
+  // particle_forces' order.
+  void stored_force(std::size_t q, double& fx_out, double& fy_out, double& t_out) const {
+    double fx = 0, fy = 0, t = 0;
+    for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1]; ++r) {
+      const PairForce& f = pair_force[rev_pair[r]];
+      fx -= f.fx;
+      fy -= f.fy;
+      t += f.tj;
+    }
+    for (std::uint32_t k = start[q]; k < start[q + 1]; ++k) {
+      const PairForce& f = pair_force[k];
+      fx += f.fx;
+      fy += f.fy;
+      t += f.ti;
+    }
+    fy -= p.mass[q] * material.gravity;
+    const std::size_t nw = walls.size();
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::size_t slot = q * nw + w;
+      if (!wall_touch[slot]) continue;
+      const ContactView& v = wall_view[slot];
+      const double wx = -v.fn * v.nx - v.ft * v.ny, wy = -v.fn * v.ny + v.ft * v.nx;
+      fx += wx;
+      fy += wy;
+      t += (v.cx - p.x[q]) * wy - (v.cy - p.y[q]) * wx;
+    }
+    fx_out = fx;
+    fy_out = fy;
+    t_out = t;
+  }
+
+  // Rebuilds awake / active / border from asleep and the pair list, and evaluates at rest (dt = 0,
+  // on copies of the springs, lambda not written) every sleeping pair and sleeper's walls not yet
+  // frozen. Serial; O(n + pairs) plus the newly frozen evaluations.
+  template <class S>
+  void refresh_activity() {
+    const std::size_t n = p.size(), np = pair_i.size(), nw = walls.size();
+    asleep.resize(n, 0);
+    walls_frozen.resize(n, 0);
+    pair_frozen.resize(np, 0);
+    awake.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!asleep[i]) awake.push_back(static_cast<std::uint32_t>(i));
+    active.clear();
+    for (std::size_t k = 0; k < np; ++k) {
+      if (!(asleep[pair_i[k]] && asleep[pair_j[k]])) {
+        active.push_back(static_cast<std::uint32_t>(k));
+        pair_frozen[k] = 0;
+      } else if (!pair_frozen[k]) {
+        double xi = spring[k];
+        pair_kernel<S>(k, 0.0, &xi, false);
+        pair_frozen[k] = 1;
+      }
+    }
+    border.clear();
+    std::vector<double> ws(nw);
+    for (std::size_t q = 0; q < n; ++q) {
+      if (!asleep[q]) {
+        walls_frozen[q] = 0;
+        continue;
+      }
+      if (!walls_frozen[q] && nw > 0) {
+        std::copy(wall_spring.begin() + q * nw, wall_spring.begin() + (q + 1) * nw, ws.begin());
+        double fx, fy, t;
+        particle_forces<S>(q, 0.0, ws.data(), fx, fy, t);
+      }
+      walls_frozen[q] = 1;
+      bool edge = false;
+      for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1] && !edge; ++r) edge = !asleep[pair_i[rev_pair[r]]];
+      for (std::uint32_t k = start[q]; k < start[q + 1] && !edge; ++k) edge = !asleep[pair_j[k]];
+      if (edge) border.push_back(static_cast<std::uint32_t>(q));
+    }
+    wake_flag.assign(border.size(), 0);
+    wake_fx.assign(border.size(), 0.0);
+    wake_fy.assign(border.size(), 0.0);
+    wake_t.assign(border.size(), 0.0);
+    activity_valid = true;
+  }
+
   template <class S>
   void run(std::uint64_t nsteps);
 };
@@ -290,14 +387,17 @@ void System::Impl::run(std::uint64_t nsteps) {
   const std::size_t n = p.size();
   const double dt = options.time_step, half = 0.5 * dt;
   const double lim2 = 0.25 * options.neighbour_skin * options.neighbour_skin;
+  const double wake_g = options.wake_force_ratio * material.gravity;  // times m: force threshold
   const Integrator integ = options.integrator;
   const int nthreads = options.threads;
   const std::size_t nw = walls.size();
-  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
   thread_max.assign(static_cast<std::size_t>(nthreads) * 8, 0.0);
   if (!neighbours_valid) rebuild();
+  if (!activity_valid) refresh_activity<S>();
 
-
+  // The loops run over awake (particles), active (pairs) and border (sleepers next to awake ones);
+  // the lists change only inside `single` blocks, whose barriers every thread passes before reading
+  // them again.
 #pragma omp parallel num_threads(nthreads)
   {
     const int tid = omp_get_thread_num();
@@ -305,9 +405,10 @@ void System::Impl::run(std::uint64_t nsteps) {
     for (std::uint64_t s = 0; s < nsteps; ++s) {
       if (integ == Integrator::velocity_verlet) {
         my_max = 0.0;
+        const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
 #pragma omp for schedule(static)
-        for (std::ptrdiff_t qq = 0; qq < sn; ++qq) {
-          const std::size_t q = static_cast<std::size_t>(qq);
+        for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
+          const std::size_t q = awake[static_cast<std::size_t>(qq)];
           const double im = half / p.mass[q];
           p.vx[q] += p.fx[q] * im;
           p.vy[q] += p.fy[q] * im;
@@ -320,22 +421,29 @@ void System::Impl::run(std::uint64_t nsteps) {
           my_max = std::max(my_max, dx * dx + dy * dy);
         }
       }
-      // Every thread takes the same decision from the shared per-thread maxima.
+      // Every thread takes the same decision from the shared per-thread maxima. Sleepers do not
+      // move, so their displacement stays below the skin criterion it last passed.
       double m2 = 0;
       for (int t = 0; t < nthreads; ++t) m2 = std::max(m2, thread_max[static_cast<std::size_t>(t) * 8]);
       if (m2 > lim2) {
 #pragma omp barrier
 #pragma omp single
-        rebuild();
+        {
+          rebuild();
+          refresh_activity<S>();
+        }
       }
-      const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(pair_i.size());
+      const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(active.size());
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t k = 0; k < np; ++k)
-        pair_kernel<S>(static_cast<std::size_t>(k), dt, &spring[static_cast<std::size_t>(k)], true);
+      for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
+        const std::size_t k = active[static_cast<std::size_t>(kk)];
+        pair_kernel<S>(k, dt, &spring[k], true);
+      }
       if (integ != Integrator::velocity_verlet) my_max = 0.0;
+      const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t qq = 0; qq < sn; ++qq) {
-        const std::size_t q = static_cast<std::size_t>(qq);
+      for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
+        const std::size_t q = awake[static_cast<std::size_t>(qq)];
         double fx, fy, t;
         particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, fx, fy, t);
         p.fx[q] = fx;
@@ -369,6 +477,38 @@ void System::Impl::run(std::uint64_t nsteps) {
         }
       }
       // implicit barrier: forces and thread_max complete before the next step reads them
+      // Wake rule on the sleepers next to awake particles (border is the same for every thread here).
+      const std::ptrdiff_t nb = static_cast<std::ptrdiff_t>(border.size());
+      if (nb > 0) {
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t bb = 0; bb < nb; ++bb) {
+          const std::size_t b = static_cast<std::size_t>(bb), q = border[b];
+          double fx, fy, t;
+          stored_force(q, fx, fy, t);
+          const double dfx = fx - p.fx[q], dfy = fy - p.fy[q], dt_ = t - p.torque[q];
+          const double lim = wake_g * p.mass[q];
+          wake_flag[b] = (dfx * dfx + dfy * dfy > lim * lim || std::fabs(dt_) > lim * p.a[q]) ? 1 : 0;
+          wake_fx[b] = fx;
+          wake_fy[b] = fy;
+          wake_t[b] = t;
+        }
+#pragma omp single
+        {
+          bool any = false;
+          for (std::size_t b = 0; b < border.size(); ++b) {
+            if (!wake_flag[b]) continue;
+            const std::size_t q = border[b];
+            asleep[q] = 0;
+            --sleepers;
+            ++wakes;
+            p.fx[q] = wake_fx[b];
+            p.fy[q] = wake_fy[b];
+            p.torque[q] = wake_t[b];
+            any = true;
+          }
+          if (any) refresh_activity<S>();
+        }
+      }
     }
   }
   // One scan for non-finite values (never return a silent NaN).
@@ -413,6 +553,21 @@ System::System(const State& state, const Material& material, const Options& opti
   m.wall_spring.assign(n * m.walls.size(), 0.0);
   m.wall_view.assign(n * m.walls.size(), ContactView{0, 0, 0, 0, 0, 0, 0});
   m.wall_touch.assign(n * m.walls.size(), 0);
+  m.asleep.assign(n, 0);
+  m.walls_frozen.assign(n, 0);
+  if (!state.sleeping.empty()) {
+    if (state.sleeping.size() != n)
+      throw std::invalid_argument("janssen::md::System: argument state.sleeping is invalid: expected " +
+                                  std::to_string(n) + " flags or none, got " + std::to_string(state.sleeping.size()));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!state.sleeping[i]) continue;
+      if (s.vx[i] != 0.0 || s.vy[i] != 0.0 || s.omega[i] != 0.0)
+        throw std::invalid_argument("janssen::md::System: argument state is invalid: sleeping particle " +
+                                    std::to_string(i) + " has a non-zero velocity or spin");
+      m.asleep[i] = 1;
+      ++m.sleepers;
+    }
+  }
   m.rebuild();
   for (const ContactHistory& c : state.contacts) {
     if (c.i >= n) throw std::invalid_argument("janssen::md::System: state.contacts entry with particle index " +
@@ -505,6 +660,8 @@ std::size_t System::add_particle(const ParticleSpec& s) {
     m.wall_view.push_back(ContactView{0, 0, 0, 0, 0, 0, 0});
     m.wall_touch.push_back(0);
   }
+  m.asleep.push_back(0);
+  m.walls_frozen.push_back(0);
   m.neighbours_valid = false;
   m.view_fresh = false;
   return p.size() - 1;
@@ -517,11 +674,44 @@ void System::set_velocity(std::size_t i, double vx, double vy, double omega) {
   if (!(std::isfinite(vx) && std::isfinite(vy) && std::isfinite(omega)))
     throw std::invalid_argument("janssen::md::System::set_velocity: arguments (vx, vy, omega) = (" + num(vx) + ", " +
                                 num(vy) + ", " + num(omega) + ") are invalid: expected finite values");
+  if (impl_->asleep[i])
+    throw std::invalid_argument("janssen::md::System::set_velocity: argument i = " + std::to_string(i) +
+                                " is invalid: the particle is asleep (wake it first)");
   impl_->p.vx[i] = vx;
   impl_->p.vy[i] = vy;
   impl_->p.omega[i] = omega;
   impl_->view_fresh = false;
 }
+
+void System::set_sleeping(std::size_t i, bool asleep) {
+  Impl& m = *impl_;
+  if (i >= size())
+    throw std::invalid_argument("janssen::md::System::set_sleeping: argument i = " + std::to_string(i) +
+                                " is invalid: expected < " + std::to_string(size()));
+  if (bool(m.asleep[i]) == asleep) return;
+  m.asleep[i] = asleep ? 1 : 0;
+  if (asleep) {
+    m.p.vx[i] = 0.0;
+    m.p.vy[i] = 0.0;
+    m.p.omega[i] = 0.0;
+    ++m.sleepers;
+  } else {
+    --m.sleepers;
+  }
+  m.activity_valid = false;
+  m.view_fresh = false;
+}
+bool System::sleeping(std::size_t i) const { return i < size() && impl_->asleep[i] != 0; }
+void System::wake_all() {
+  Impl& m = *impl_;
+  if (m.sleepers == 0) return;
+  std::fill(m.asleep.begin(), m.asleep.end(), std::uint8_t(0));
+  m.sleepers = 0;
+  m.activity_valid = false;
+  m.view_fresh = false;
+}
+std::size_t System::sleeping_count() const { return impl_->sleepers; }
+std::uint64_t System::engine_wakes() const { return impl_->wakes; }
 
 void System::step(std::uint64_t n) {
   if (n == 0) return;
@@ -609,6 +799,7 @@ State System::state() const {
   s.particles = m.p;
   s.time = m.time;
   s.steps = m.steps;
+  if (m.sleepers > 0) s.sleeping = m.asleep;
   // Records that differ from the fresh-contact defaults (xi = 0, lambda = 0.5).
   for (std::size_t k = 0; k < m.pair_i.size(); ++k)
     if (m.spring[k] != 0.0 || m.lambda[k] != 0.5)

@@ -136,7 +136,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   Scene s;
   s.text = text;
   const std::set<std::string> sections = {"silo", "particles", "material", "release", "trigger",
-                                          "time_step", "relax", "engine", "measure", "output"};
+                                          "time_step", "relax", "sleep", "engine", "measure", "output"};
   TableReader top(&root, "", source);
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
@@ -215,6 +215,16 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     f.relax_quench = t.boolean("quench", f.relax_quench);
     f.relax_min_time = t.number("min_time", f.relax_min_time, 0, inf, false, "a value >= 0 [s]");
     f.relax_max_time = t.number("max_time", f.relax_max_time, 0, inf, true, "a value > 0 [s]");
+    t.finish();
+  }
+  {
+    TableReader t(sub("sleep"), "sleep.", source);
+    f.sleep = t.boolean("enabled", f.sleep);
+    f.sleep_depth = t.number("depth", f.sleep_depth, 0, inf, true, "a depth > 0 (units of a)");
+    f.sleep_ke = t.number("ke", f.sleep_ke, 0, inf, true, "a value > 0 [J]");
+    f.sleep_force_ratio = t.number("force_ratio", f.sleep_force_ratio, 0, inf, true, "a ratio > 0 (|F_i| / m g)");
+    s.engine.wake_force_ratio =
+        t.number("wake_force_ratio", s.engine.wake_force_ratio, 0, inf, true, "a ratio > 0 (|F - F_ref| / m g)");
     t.finish();
   }
   {

@@ -42,6 +42,10 @@ struct Options {
   // finished on the quadratic model, so lambda, the normal and the contact point are off by
   // O(delta^2) ~ 1e-12 and F by O(delta^3). A warm-started pair needs one evaluation per step.
   double pw_tolerance = 1e-6;
+  // Wake rule of sleeping particles (System::set_sleeping): a sleeping particle wakes when its net
+  // force changes by more than wake_force_ratio m g (torque: wake_force_ratio m g a) since it fell
+  // asleep. Irrelevant while no particle sleeps.
+  double wake_force_ratio = 0.1;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;

@@ -77,6 +77,17 @@ struct SiloFillOptions {
   double relax_min_time = 0.01;         // [s]
   double relax_max_time = 10.0;         // [s]; exceeded: FillProgress::relaxed = false (not an error)
 
+  // Sleeping (System::set_sleeping; docs/md.md "Sleeping particles"). While dropping, at every
+  // check, an awake particle falls asleep when its centre lies more than sleep_depth a below the top
+  // (the highest particle point), its kinetic energy is below sleep_ke and its net force below
+  // sleep_force_ratio m g. The engine wakes sleepers whose force changes (Options::wake_force_ratio).
+  // Every particle is woken when the relaxation starts, so the final state is relaxed as a whole.
+  // The rule uses the current state only, so a resumed filling sleeps the same particles.
+  bool sleep = false;
+  double sleep_depth = 10.0;         // in units of a, > 0
+  double sleep_ke = 1e-10;           // [J], > 0
+  double sleep_force_ratio = 0.05;   // |F_i| / (m g), > 0
+
   // Engine.
   int threads = 1;
 
@@ -101,6 +112,8 @@ struct FillProgress {
   double mean_force_ratio = 0;      // (1/N) sum_i |F_i| / (m g) at the last check
   std::uint64_t quiet_checks = 0;   // consecutive relaxation checks meeting every threshold
   std::uint64_t quenches = 0;       // particle velocities zeroed by the relaxation quench
+  std::uint64_t sleeping = 0;       // particles asleep after the last check (0 once relaxing)
+  std::uint64_t slept = 0;          // particles put to sleep so far (a particle may sleep many times)
   bool relaxed = false;             // relaxation reached its thresholds
 };
 

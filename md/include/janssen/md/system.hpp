@@ -33,6 +33,9 @@ struct State {
   std::vector<ContactHistory> contacts;
   double time = 0;          // [s]
   std::uint64_t steps = 0;  // steps taken
+  // Sleeping flags (1 = asleep, see System::set_sleeping); empty = every particle awake. A sleeping
+  // particle's velocities are zero and its fx, fy, torque are the reference force of the wake rule.
+  std::vector<std::uint8_t> sleeping;
 };
 
 class System {
@@ -58,6 +61,7 @@ class System {
   // alone (-m g along y), so place it clear of others. Throws std::invalid_argument for
   // non-finite values, b <= 0, a < b, or a != b in a disk system.
   std::size_t add_particle(const ParticleSpec& spec);
+  // Throws std::invalid_argument for i >= size(), non-finite values, or a sleeping particle.
   void set_velocity(std::size_t i, double vx, double vy, double omega);
 
   std::size_t size() const;
@@ -85,6 +89,27 @@ class System {
   double max_stable_time_step() const;
 
   std::uint64_t neighbour_rebuilds() const;  // diagnostics: Verlet-list rebuilds so far
+
+  // Sleeping particles (docs/md.md, "Sleeping particles"). A sleeping particle is not integrated:
+  // x, y, angle stay put and vx = vy = omega = 0 (set_sleeping zeroes them). Pairs of two sleeping
+  // particles are not evaluated: their records (spring, lambda) stay as they were and their force is
+  // that of the frozen geometry at zero relative velocity (evaluated once, with dt = 0); the same
+  // holds for a sleeping particle's wall contacts. A pair with one awake particle is evaluated every
+  // step as usual, the sleeping partner entering with its frozen position and zero velocity, so the
+  // awake particle feels the sleeping one as a fixed body. The per-step cost is that of the awake
+  // particles and of the pairs touching them.
+  // Wake rule (engine, every step): a sleeping particle with an awake Verlet partner wakes when its
+  // net force F (pairs as above + gravity + frozen walls) differs from its stored force F_ref (fx, fy,
+  // torque when it fell asleep) by |F - F_ref| > wake_force_ratio m g or |tau - tau_ref| >
+  // wake_force_ratio m g a; it then restarts from rest with F as its stored force. An impact or a
+  // changed load on it thereby wakes it, and the wake spreads down the pile as long as forces change.
+  // set_sleeping(i, false) wakes without changing the stored force. Throws std::invalid_argument for
+  // i >= size().
+  void set_sleeping(std::size_t i, bool asleep);
+  bool sleeping(std::size_t i) const;  // false for i >= size()
+  void wake_all();
+  std::size_t sleeping_count() const;
+  std::uint64_t engine_wakes() const;  // diagnostics: particles woken by the wake rule so far
 
  private:
   struct Impl;
