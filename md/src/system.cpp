@@ -174,6 +174,12 @@ struct System::Impl {
     const std::size_t np = nj.size();
     std::vector<std::uint32_t> ni(np);
     std::vector<double> nspring(np, 0.0), nlambda(np, 0.5);
+    // Frozen pairs (two sleepers) keep their at-rest force and view: re-evaluating them would give
+    // the same bits (same positions, spring and lambda), so carrying them only saves the work.
+    std::vector<PairForce> nforce(np, PairForce{0, 0, 0, 0});
+    std::vector<ContactView> nview(np, ContactView{0, 0, 0, 0, 0, 0, 0});
+    std::vector<std::uint32_t> ntouch(np, 0);
+    std::vector<std::uint8_t> nfrozen(np, 0);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) ni[k] = static_cast<std::uint32_t>(i);
       if (i + 1 >= start.size()) continue;  // particle added since the last build
@@ -184,6 +190,12 @@ struct System::Impl {
         if (o < oend && pair_j[o] == nj[k]) {
           nspring[k] = spring[o];
           nlambda[k] = lambda[o];
+          if (o < pair_frozen.size() && pair_frozen[o]) {
+            nforce[k] = pair_force[o];
+            nview[k] = pair_view[o];
+            ntouch[k] = pair_touch[o];
+            nfrozen[k] = 1;
+          }
         }
       }
     }
@@ -192,9 +204,10 @@ struct System::Impl {
     pair_j.swap(nj);
     spring.swap(nspring);
     lambda.swap(nlambda);
-    pair_force.assign(np, PairForce{0, 0, 0, 0});
-    pair_view.assign(np, ContactView{0, 0, 0, 0, 0, 0, 0});
-    pair_touch.assign(np, 0);
+    pair_force.swap(nforce);
+    pair_view.swap(nview);
+    pair_touch.swap(ntouch);
+    pair_frozen.swap(nfrozen);
     rev_start.assign(n + 1, 0);
     for (std::size_t k = 0; k < np; ++k) ++rev_start[pair_j[k] + 1];
     for (std::size_t i = 0; i < n; ++i) rev_start[i + 1] += rev_start[i];
@@ -203,8 +216,6 @@ struct System::Impl {
       std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
       for (std::size_t k = 0; k < np; ++k) rev_pair[fill[pair_j[k]]++] = static_cast<std::uint32_t>(k);
     }
-    pair_frozen.assign(np, 0);  // the pair views were reset: sleeping pairs are re-evaluated at rest
-    std::fill(walls_frozen.begin(), walls_frozen.end(), std::uint8_t(0));
     activity_valid = false;
     x_build = p.x;
     y_build = p.y;
