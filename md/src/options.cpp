@@ -26,8 +26,9 @@ void Options::validate() const {
           "an integer in [1, 10000]");
   require(std::isfinite(pw_tolerance) && pw_tolerance > 0 && pw_tolerance < 0.5, "pw_tolerance", pw_tolerance,
           "a finite value in (0, 0.5)");
-  require(std::isfinite(wake_force_ratio) && wake_force_ratio > 0, "wake_force_ratio", wake_force_ratio,
-          "a finite value > 0");
+  require(std::isfinite(wake_force_ratio) && wake_force_ratio >= 0, "wake_force_ratio", wake_force_ratio,
+          "a finite value >= 0 (0: off)");
+  require(std::isfinite(wake_speed) && wake_speed >= 0, "wake_speed", wake_speed, "a finite value >= 0 [m/s] (0: off)");
   const auto integ = static_cast<int>(integrator);
   require(integ >= 0 && integ <= 2, "integrator", integ, "velocity_verlet, symplectic_euler or explicit_euler");
   const auto slip = static_cast<int>(tangential_slip);

@@ -54,7 +54,7 @@ void SiloFillOptions::validate() const {
           "a finite value > 0 and >= relax_min_time [s]");
   require(pos(sleep_depth), "sleep_depth", sleep_depth, "a finite value > 0 (units of a)");
   require(pos(sleep_ke), "sleep_ke", sleep_ke, "a finite value > 0 [J]");
-  require(pos(sleep_force_ratio), "sleep_force_ratio", sleep_force_ratio, "a finite value > 0");
+  require(nonneg(sleep_force_ratio), "sleep_force_ratio", sleep_force_ratio, "a finite value >= 0 (0: no force test)");
   require(threads >= 1, "threads", double(threads), "at least 1");
   // The drip must fit between the walls: the release point needs 2a of room.
   const double a = std::sqrt(ab_product * aspect);
@@ -137,7 +137,8 @@ struct SiloFill::Impl {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (sys.sleeping(i) || !(p.y[i] < below)) continue;
       const double e = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
-      if (e < opt.sleep_ke && std::hypot(p.fx[i], p.fy[i]) < opt.sleep_force_ratio * p.mass[i] * g) {
+      if (e < opt.sleep_ke &&
+          (opt.sleep_force_ratio == 0 || std::hypot(p.fx[i], p.fy[i]) < opt.sleep_force_ratio * p.mass[i] * g)) {
         sys.set_sleeping(i, true);
         ++prog.slept;
       }

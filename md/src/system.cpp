@@ -399,6 +399,7 @@ void System::Impl::run(std::uint64_t nsteps) {
   const double dt = options.time_step, half = 0.5 * dt;
   const double lim2 = 0.25 * options.neighbour_skin * options.neighbour_skin;
   const double wake_g = options.wake_force_ratio * material.gravity;  // times m: force threshold
+  const double wake_v2 = options.wake_speed * options.wake_speed;
   const Integrator integ = options.integrator;
   const int nthreads = options.threads;
   const std::size_t nw = walls.size();
@@ -498,7 +499,19 @@ void System::Impl::run(std::uint64_t nsteps) {
           stored_force(q, fx, fy, t);
           const double dfx = fx - p.fx[q], dfy = fy - p.fy[q], dt_ = t - p.torque[q];
           const double lim = wake_g * p.mass[q];
-          wake_flag[b] = (dfx * dfx + dfy * dfy > lim * lim || std::fabs(dt_) > lim * p.a[q]) ? 1 : 0;
+          bool wake = wake_g > 0 && (dfx * dfx + dfy * dfy > lim * lim || std::fabs(dt_) > lim * p.a[q]);
+          if (wake_v2 > 0) {  // speed of a touching awake partner at the contact point (q is at rest)
+            auto fast = [&](std::size_t k, std::size_t o) {
+              if (!pair_touch[k] || asleep[o]) return false;
+              const ContactView& v = pair_view[k];
+              const double ux = p.vx[o] - p.omega[o] * (v.cy - p.y[o]), uy = p.vy[o] + p.omega[o] * (v.cx - p.x[o]);
+              return ux * ux + uy * uy > wake_v2;
+            };
+            for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1] && !wake; ++r)
+              wake = fast(rev_pair[r], pair_i[rev_pair[r]]);
+            for (std::uint32_t k = start[q]; k < start[q + 1] && !wake; ++k) wake = fast(k, pair_j[k]);
+          }
+          wake_flag[b] = wake ? 1 : 0;
           wake_fx[b] = fx;
           wake_fy[b] = fy;
           wake_t[b] = t;

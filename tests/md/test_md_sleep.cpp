@@ -199,7 +199,7 @@ TEST_CASE("md sleep: invalid uses are rejected naming the argument", "[md]") {
   st.sleeping.push_back(0);
   CHECK_THROWS_WITH(System(st, Material{}, Options{}, silo_walls(0.05)), Catch::Contains("state.sleeping"));
   Options bad;
-  bad.wake_force_ratio = 0;
+  bad.wake_force_ratio = -1;
   CHECK_THROWS_WITH(bad.validate(), Catch::Contains("wake_force_ratio"));
   SiloFillOptions f;
   f.sleep_depth = -1;

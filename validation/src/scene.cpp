@@ -222,9 +222,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     f.sleep = t.boolean("enabled", f.sleep);
     f.sleep_depth = t.number("depth", f.sleep_depth, 0, inf, true, "a depth > 0 (units of a)");
     f.sleep_ke = t.number("ke", f.sleep_ke, 0, inf, true, "a value > 0 [J]");
-    f.sleep_force_ratio = t.number("force_ratio", f.sleep_force_ratio, 0, inf, true, "a ratio > 0 (|F_i| / m g)");
+    f.sleep_force_ratio =
+        t.number("force_ratio", f.sleep_force_ratio, 0, inf, false, "a ratio >= 0 (|F_i| / m g; 0: no force test)");
+    s.engine.wake_speed = t.number("wake_speed", s.engine.wake_speed, 0, inf, false, "a speed >= 0 [m/s] (0: off)");
     s.engine.wake_force_ratio =
-        t.number("wake_force_ratio", s.engine.wake_force_ratio, 0, inf, true, "a ratio > 0 (|F - F_ref| / m g)");
+        t.number("wake_force_ratio", s.engine.wake_force_ratio, 0, inf, false, "a ratio >= 0 (|F - F_ref| / m g; 0: off)");
     t.finish();
   }
   {

@@ -42,10 +42,15 @@ struct Options {
   // finished on the quadratic model, so lambda, the normal and the contact point are off by
   // O(delta^2) ~ 1e-12 and F by O(delta^3). A warm-started pair needs one evaluation per step.
   double pw_tolerance = 1e-6;
-  // Wake rule of sleeping particles (System::set_sleeping): a sleeping particle wakes when its net
-  // force changes by more than wake_force_ratio m g (torque: wake_force_ratio m g a) since it fell
-  // asleep. Irrelevant while no particle sleeps.
-  double wake_force_ratio = 0.1;
+  // Wake rules of sleeping particles (System::set_sleeping), each off when 0; irrelevant while no
+  // particle sleeps. A sleeper wakes when an awake particle touching it moves at the contact point
+  // faster than wake_speed [m/s] (an impact), or when its net force has changed by more than
+  // wake_force_ratio m g (torque: wake_force_ratio m g a) since it fell asleep (a changed load).
+  // The force rule is off by default: at the fill's dt = 7e-5 s an ellipse pile rings at the
+  // step frequency (net force per particle ~30-100 m g alternating, full-step speeds ~5e-3 m/s),
+  // so any sleeper next to awake particles would wake at once (docs/md.md).
+  double wake_speed = 0.05;
+  double wake_force_ratio = 0.0;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;

@@ -79,14 +79,15 @@ struct SiloFillOptions {
 
   // Sleeping (System::set_sleeping; docs/md.md "Sleeping particles"). While dropping, at every
   // check, an awake particle falls asleep when its centre lies more than sleep_depth a below the top
-  // (the highest particle point), its kinetic energy is below sleep_ke and its net force below
-  // sleep_force_ratio m g. The engine wakes sleepers whose force changes (Options::wake_force_ratio).
-  // Every particle is woken when the relaxation starts, so the final state is relaxed as a whole.
-  // The rule uses the current state only, so a resumed filling sleeps the same particles.
+  // (the highest particle point), its kinetic energy is below sleep_ke and (unless 0) its net force
+  // below sleep_force_ratio m g. The engine wakes sleepers that are struck (Options::wake_speed,
+  // wake_force_ratio). Every particle is woken when the relaxation starts, so the final state is
+  // relaxed as a whole. The rule uses the current state only, so a resumed filling sleeps the same
+  // particles.
   bool sleep = false;
   double sleep_depth = 10.0;         // in units of a, > 0
-  double sleep_ke = 1e-10;           // [J], > 0
-  double sleep_force_ratio = 0.05;   // |F_i| / (m g), > 0
+  double sleep_ke = 1e-7;            // [J], > 0 (a speed of 4.5e-3 m/s for m = 10 g)
+  double sleep_force_ratio = 0.0;    // |F_i| / (m g), >= 0; 0: no force test (see Options::wake_force_ratio)
 
   // Engine.
   int threads = 1;

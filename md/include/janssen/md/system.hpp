@@ -98,13 +98,13 @@ class System {
   // step as usual, the sleeping partner entering with its frozen position and zero velocity, so the
   // awake particle feels the sleeping one as a fixed body. The per-step cost is that of the awake
   // particles and of the pairs touching them.
-  // Wake rule (engine, every step): a sleeping particle with an awake Verlet partner wakes when its
-  // net force F (pairs as above + gravity + frozen walls) differs from its stored force F_ref (fx, fy,
-  // torque when it fell asleep) by |F - F_ref| > wake_force_ratio m g or |tau - tau_ref| >
-  // wake_force_ratio m g a; it then restarts from rest with F as its stored force. An impact or a
-  // changed load on it thereby wakes it, and the wake spreads down the pile as long as forces change.
-  // set_sleeping(i, false) wakes without changing the stored force. Throws std::invalid_argument for
-  // i >= size().
+  // Wake rules (engine, every step, Options::wake_speed and wake_force_ratio, each off when 0): a
+  // sleeping particle with an awake Verlet partner wakes when a touching awake partner moves at the
+  // contact point faster than wake_speed, or when its net force F (pairs as above + gravity + frozen
+  // walls) differs from its stored force F_ref (fx, fy, torque when it fell asleep) by
+  // |F - F_ref| > wake_force_ratio m g or |tau - tau_ref| > wake_force_ratio m g a. A woken particle
+  // restarts from rest with F as its stored force. set_sleeping(i, false) and wake_all() wake
+  // without changing the stored force. set_sleeping throws std::invalid_argument for i >= size().
   void set_sleeping(std::size_t i, bool asleep);
   bool sleeping(std::size_t i) const;  // false for i >= size()
   void wake_all();
