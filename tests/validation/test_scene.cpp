@@ -76,3 +76,21 @@ TEST_CASE("scene: TOML syntax errors name the file, line and column", "[md]") {
   CHECK_THROWS_WITH(parse_scene("seed = 1\n[silo\n", "broken.toml", "b"), Catch::Contains("broken.toml:2:"));
   CHECK_THROWS_WITH(load_scene("no-such-scene"), Catch::Contains("no-such-scene") && Catch::Contains("quick"));
 }
+
+TEST_CASE("scene: the [sleep] table sets the fill's sleep rule and the engine's wake rules", "[md]") {
+  const Scene d = parse_scene("", "s.toml", "s");
+  CHECK(!d.fill.sleep);
+  CHECK(d.engine.wake_speed == janssen::md::Options{}.wake_speed);
+  const Scene s = parse_scene("[sleep]\nenabled = true\ndepth = 6\nke = 2e-8\nforce_ratio = 0.1\nwake_speed = 0.02\n"
+                              "wake_force_ratio = 0.3\n", "s.toml", "s");
+  CHECK(s.fill.sleep);
+  CHECK(s.fill.sleep_depth == 6);
+  CHECK(s.fill.sleep_ke == 2e-8);
+  CHECK(s.fill.sleep_force_ratio == 0.1);
+  CHECK(s.engine.wake_speed == 0.02);
+  CHECK(s.engine.wake_force_ratio == 0.3);
+  for (const auto& name : builtin_scene_names()) CHECK(!load_scene(name).fill.sleep);  // off in every built-in scene
+  CHECK_THROWS_WITH(parse_scene("[sleep]\ndepth = 0\n", "s.toml", "s"), Catch::Contains("sleep.depth = 0"));
+  CHECK_THROWS_WITH(parse_scene("[sleep]\nwake_speed = -1\n", "s.toml", "s"), Catch::Contains("sleep.wake_speed = -1"));
+  CHECK_THROWS_WITH(parse_scene("[sleep]\nsleepy = 1\n", "s.toml", "s"), Catch::Contains("sleep.sleepy"));
+}

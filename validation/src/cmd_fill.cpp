@@ -106,12 +106,15 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
       const double now = elapsed();
       if (tty && (now - last_print >= 0.5 || p.phase == md::FillPhase::done)) {
         last_print = now;
-        // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2).
+        // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2);
+        // with sleeping on the cost per step is bounded, remaining ~ (N - n)/(n - n0).
         const double n = double(p.dropped), N = double(fill_opt.particles), n0 = double(dropped0);
-        const double eta = n > n0 ? now * (N * N - n * n) / (n * n - n0 * n0) : -1;  // -1: unknown yet
+        const double eta = n <= n0 ? -1  // unknown yet
+                           : fill_opt.sleep ? now * (N - n) / (n - n0) : now * (N * N - n * n) / (n * n - n0 * n0);
         const char* phase = p.phase == md::FillPhase::dropping ? "filling" : p.phase == md::FillPhase::relaxing ? "relaxing" : "done";
-        std::fprintf(stderr, "\r%-8s dropped %llu/%llu  t_sim %.3f s  KE %.3e J  max KE_i %.2e J  mean F_i/mg %.1e  wall %s  left %s   ",
-                     phase, (unsigned long long)p.dropped, (unsigned long long)fill_opt.particles, p.time,
+        std::fprintf(stderr, "\r%-8s dropped %llu/%llu  asleep %llu  t_sim %.3f s  KE %.3e J  max KE_i %.2e J  mean F_i/mg %.1e  wall %s  left %s   ",
+                     phase, (unsigned long long)p.dropped, (unsigned long long)fill_opt.particles,
+                     (unsigned long long)p.sleeping, p.time,
                      p.kinetic_energy, p.max_particle_kinetic_energy, p.mean_force_ratio, eta_text(now).c_str(),
                      p.phase == md::FillPhase::dropping ? eta_text(eta).c_str() : "-");
       }
