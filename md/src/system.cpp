@@ -75,6 +75,12 @@ struct System::Impl {
   bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
 
   std::vector<double> thread_max;  // per-thread scratch
+  // rebuild() scratch (swapped with the live arrays)
+  std::vector<std::uint32_t> sc_start, sc_j, sc_i, sc_cell_of, sc_cell_start, sc_items, sc_touch;
+  std::vector<double> sc_spring, sc_lambda;
+  std::vector<PairForce> sc_force;
+  std::vector<ContactView> sc_view;
+  std::vector<std::uint8_t> sc_frozen;
 
   // Sleeping particles (System::set_sleeping). The lists below follow asleep and the pair list;
   // activity_valid = false after either changes.
@@ -133,7 +139,11 @@ struct System::Impl {
       ymin = std::min(ymin, p.y[i]);
       ymax = std::max(ymax, p.y[i]);
     }
-    std::vector<std::uint32_t> nstart(n + 1, 0), nj;
+    // Scratch arrays are members swapped with the live ones, so a rebuild allocates nothing once
+    // the sizes have been reached (frequent rebuilds otherwise cost page faults).
+    std::vector<std::uint32_t>&nstart = sc_start, &nj = sc_j;
+    nstart.assign(n + 1, 0);
+    nj.clear();
     if (n > 0) {
       double h = 2.0 * amax + skin;
       const double ex = xmax - xmin, ey = ymax - ymin;
@@ -141,7 +151,10 @@ struct System::Impl {
       const double cells_max = 4.0 * static_cast<double>(n) + 64.0;
       while ((std::floor(ex / h) + 1.0) * (std::floor(ey / h) + 1.0) > cells_max) h *= 1.5;
       const int nx = static_cast<int>(std::floor(ex / h)) + 1, ny = static_cast<int>(std::floor(ey / h)) + 1;
-      std::vector<std::uint32_t> cell_of(n), cell_start(static_cast<std::size_t>(nx) * ny + 1, 0), items(n);
+      std::vector<std::uint32_t>&cell_of = sc_cell_of, &cell_start = sc_cell_start, &items = sc_items;
+      cell_of.resize(n);
+      items.resize(n);
+      cell_start.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
       for (std::size_t i = 0; i < n; ++i) {
         const int cx = std::min(nx - 1, static_cast<int>((p.x[i] - xmin) / h));
         const int cy = std::min(ny - 1, static_cast<int>((p.y[i] - ymin) / h));
@@ -172,14 +185,21 @@ struct System::Impl {
       }
     }
     const std::size_t np = nj.size();
-    std::vector<std::uint32_t> ni(np);
-    std::vector<double> nspring(np, 0.0), nlambda(np, 0.5);
+    std::vector<std::uint32_t>& ni = sc_i;
+    ni.resize(np);
+    std::vector<double>&nspring = sc_spring, &nlambda = sc_lambda;
+    nspring.assign(np, 0.0);
+    nlambda.assign(np, 0.5);
     // Frozen pairs (two sleepers) keep their at-rest force and view: re-evaluating them would give
     // the same bits (same positions, spring and lambda), so carrying them only saves the work.
-    std::vector<PairForce> nforce(np, PairForce{0, 0, 0, 0});
-    std::vector<ContactView> nview(np, ContactView{0, 0, 0, 0, 0, 0, 0});
-    std::vector<std::uint32_t> ntouch(np, 0);
-    std::vector<std::uint8_t> nfrozen(np, 0);
+    std::vector<PairForce>& nforce = sc_force;
+    std::vector<ContactView>& nview = sc_view;
+    std::vector<std::uint32_t>& ntouch = sc_touch;
+    std::vector<std::uint8_t>& nfrozen = sc_frozen;
+    nforce.assign(np, PairForce{0, 0, 0, 0});
+    nview.assign(np, ContactView{0, 0, 0, 0, 0, 0, 0});
+    ntouch.assign(np, 0);
+    nfrozen.assign(np, 0);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) ni[k] = static_cast<std::uint32_t>(i);
       if (i + 1 >= start.size()) continue;  // particle added since the last build
