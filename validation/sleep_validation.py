@@ -33,7 +33,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None):
+def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None, extra=""):
     with open(os.path.join(HERE, "scenes", base + ".toml")) as f:
         t = f.read()
     t = re.sub(r"(?m)^seed = \d+", "seed = %d" % seed, t)
@@ -44,14 +44,17 @@ def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None):
     if fill_dt is not None:
         t = re.sub(r"(?m)^fill = [0-9.e+-]+", "fill = %r" % fill_dt, t)
     t = re.sub(r"(?ms)^\[sleep\].*?(?=^\[)", "", t)  # drop a [sleep] table of the base scene
-    t += "\n[sleep]\nenabled = %s\n" % ("true" if sleep else "false")
+    t += "\n[sleep]\nenabled = %s\n%s" % ("true" if sleep else "false", extra if sleep else "")
     return t
 
 
-SCENES = {  # name: (base scene file, aspect override, fill time step override [s])
-    "quick": ("quick", None, None),                  # as built in: dt 7e-5 s (the ellipse pile rings, docs/md.md)
-    "quick-dt5e-5": ("quick", None, 5e-5),           # the same at a fill dt the ellipse pile is stable at
-    "quick-disks": ("quick", 1.0, None),             # 600 disks, dt 7e-5 s
+SCENES = {  # name: (base scene file, aspect override, fill time step override [s], extra [sleep] keys)
+    "quick": ("quick", None, None, ""),              # as built in: dt 7e-5 s (the ellipse pile rings, docs/md.md)
+    "quick-dt5e-5": ("quick", None, 5e-5, ""),       # the same at a fill dt the ellipse pile is stable at
+    "quick-disks": ("quick", 1.0, None, ""),         # 600 disks, dt 7e-5 s
+    # dt 5e-5 s with the force rules: sleep only when |F_i| < 0.2 m g, wake when the force changed by 0.2 m g
+    "quick-dt5e-5-force": ("quick", None, 5e-5, "force_ratio = 0.2\nwake_force_ratio = 0.2\n"),
+    "quick-disks-force": ("quick", 1.0, None, "force_ratio = 0.2\nwake_force_ratio = 0.2\n"),
 }
 
 
@@ -66,14 +69,14 @@ def run(cmd, log):
 
 
 def one(janssen, work, scene, seed, sleep):
-    base, aspect, fill_dt = SCENES[scene]
+    base, aspect, fill_dt, extra = SCENES[scene]
     d = os.path.join(work, "%s-seed%d-%s" % (scene, seed, "sleep" if sleep else "awake"))
     os.makedirs(d, exist_ok=True)
     prof, est, timing = os.path.join(d, "profiles.h5"), os.path.join(d, "estimate.json"), os.path.join(d, "time.txt")
     if not (os.path.exists(prof) and os.path.exists(est) and os.path.exists(timing)):
         sc = os.path.join(d, "scene.toml")
         with open(sc, "w") as f:
-            f.write(scene_text(base, seed, sleep, aspect, scene, fill_dt))
+            f.write(scene_text(base, seed, sleep, aspect, scene, fill_dt, extra))
         log = os.path.join(d, "log.txt")
         fill = os.path.join(d, "filling.h5")
         # /usr/bin/time reports the fill's own CPU time (threads run in parallel in one pool).

@@ -46,11 +46,11 @@ struct Options {
   // particle sleeps. A sleeper wakes when an awake particle touching it moves at the contact point
   // faster than wake_speed [m/s] (an impact), or when its net force has changed by more than
   // wake_force_ratio m g (torque: wake_force_ratio m g a) since it fell asleep (a changed load).
-  // The force rule is off by default: at the fill's dt = 7e-5 s an ellipse pile rings at the
-  // step frequency (net force per particle ~30-100 m g alternating, full-step speeds ~5e-3 m/s),
-  // so any sleeper next to awake particles would wake at once (docs/md.md).
+  // Both are needed: with the speed rule alone the relaxed filling's statistics changed (docs/md.md,
+  // validation). At dt = 7e-5 s an ellipse pile rings at the step frequency (net force per particle
+  // ~20-100 m g alternating), so the force rule wakes every sleeper there: use dt <= 5e-5 s.
   double wake_speed = 0.05;
-  double wake_force_ratio = 0.0;
+  double wake_force_ratio = 0.2;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;

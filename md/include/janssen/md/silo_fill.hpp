@@ -87,7 +87,7 @@ struct SiloFillOptions {
   bool sleep = false;
   double sleep_depth = 10.0;         // in units of a, > 0
   double sleep_ke = 1e-7;            // [J], > 0 (a speed of 4.5e-3 m/s for m = 10 g)
-  double sleep_force_ratio = 0.0;    // |F_i| / (m g), >= 0; 0: no force test (see Options::wake_force_ratio)
+  double sleep_force_ratio = 0.2;    // |F_i| / (m g), >= 0; 0: no force test
 
   // Engine.
   int threads = 1;
