@@ -1,14 +1,17 @@
 #!/usr/bin/python3
 """Does sleeping change the relaxed filling? (docs/md.md, "Sleeping particles: validation")
 
-For each scene (default: `quick`, 600 ellipses, and `quick` with aspect 1, 600 disks) and each seed,
+For each scene variant (SCENES below: `quick`, 600 ellipses, and `quick` with aspect 1, 600 disks,
+with the speed wake rule only or with the force rules too) and each seed,
 fills the silo with sleeping off and on (same scene otherwise), measures it and runs the estimation,
 then compares the two groups statistic by statistic: the difference of the group means against the
 seed-to-seed spread, Welch's t = (mean_on - mean_off) / sqrt(sd_on^2/n_on + sd_off^2/n_off).
 
   /usr/bin/python3 validation/sleep_validation.py --janssen build/bin/janssen --seeds 1,2,3 \
-      --work /tmp/sleepval [--scenes quick,quick-disks] [--jobs 2]
+      --work /tmp/sleepval [--scenes quick-dt5e-5,quick-dt5e-5-force,quick-disks,quick-disks-force,quick] [--jobs 2]
 
+The sleep keys of each variant are spelled out in SCENES (the documented tables used these; the
+awake runs of a scene and of its "-force" variant are the same fillings: link the folders).
 Runs are cached in --work (a run is skipped when its profiles.h5 and estimate.json exist). Prints a
 Markdown table and writes WORK/summary.json. Statistics per filling:
   packing_fraction, coordination_number, wall_load (wall shear left + right over the total weight),
@@ -48,10 +51,12 @@ def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None, extra=""
     return t
 
 
+SPEED_ONLY = "force_ratio = 0.0\nwake_force_ratio = 0.0\n"
 SCENES = {  # name: (base scene file, aspect override, fill time step override [s], extra [sleep] keys)
-    "quick": ("quick", None, None, ""),              # as built in: dt 7e-5 s (the ellipse pile rings, docs/md.md)
-    "quick-dt5e-5": ("quick", None, 5e-5, ""),       # the same at a fill dt the ellipse pile is stable at
-    "quick-disks": ("quick", 1.0, None, ""),         # 600 disks, dt 7e-5 s
+    # speed wake rule only (force tests off):
+    "quick": ("quick", None, None, SPEED_ONLY),         # as built in: dt 7e-5 s (the ellipse pile rings, docs/md.md)
+    "quick-dt5e-5": ("quick", None, 5e-5, SPEED_ONLY),  # the same at a fill dt the ellipse pile is stable at
+    "quick-disks": ("quick", 1.0, None, SPEED_ONLY),    # 600 disks, dt 7e-5 s
     # dt 5e-5 s with the force rules: sleep only when |F_i| < 0.2 m g, wake when the force changed by 0.2 m g
     "quick-dt5e-5-force": ("quick", None, 5e-5, "force_ratio = 0.2\nwake_force_ratio = 0.2\n"),
     "quick-disks-force": ("quick", 1.0, None, "force_ratio = 0.2\nwake_force_ratio = 0.2\n"),
@@ -120,7 +125,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--janssen", default=os.path.join(HERE, "..", "build", "bin", "janssen"))
     ap.add_argument("--seeds", default="1,2,3")
-    ap.add_argument("--scenes", default="quick,quick-disks")
+    ap.add_argument("--scenes", default="quick-dt5e-5,quick-dt5e-5-force,quick-disks,quick-disks-force")
     ap.add_argument("--work", default="/tmp/janssen-sleep-validation")
     ap.add_argument("--depths", default="2,4,6,8")
     ap.add_argument("--jobs", type=int, default=2)
