@@ -42,6 +42,15 @@ struct Options {
   // finished on the quadratic model, so lambda, the normal and the contact point are off by
   // O(delta^2) ~ 1e-12 and F by O(delta^3). A warm-started pair needs one evaluation per step.
   double pw_tolerance = 1e-6;
+  // Wake rules of sleeping particles (System::set_sleeping), each off when 0; irrelevant while no
+  // particle sleeps. A sleeper wakes when an awake particle touching it moves at the contact point
+  // faster than wake_speed [m/s] (an impact), or when its net force has changed by more than
+  // wake_force_ratio m g (torque: wake_force_ratio m g a) since it fell asleep (a changed load).
+  // Both are needed: with the speed rule alone the relaxed filling's statistics changed (docs/md.md,
+  // validation). At dt = 7e-5 s an ellipse pile rings at the step frequency (net force per particle
+  // ~20-100 m g alternating), so the force rule wakes every sleeper there: use dt <= 5e-5 s.
+  double wake_speed = 0.05;
+  double wake_force_ratio = 0.2;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;
