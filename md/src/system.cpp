@@ -98,19 +98,25 @@ struct System::Impl {
 
   void check_time_step() const {
     if (options.allow_unstable_time_step) return;
-    const double limit = options.max_time_step_fraction * contact_time();
+    const double limit = options.max_time_step_fraction * min_stable_step;
     if (options.time_step > limit)
       throw std::invalid_argument(
           "janssen::md::System: Options::time_step = " + num(options.time_step) +
-          " s is unstable: expected <= max_time_step_fraction * pi sqrt(m_eff/k) = " + num(limit) +
-          " s (contact time " + num(contact_time()) +
+          " s is unstable: expected <= max_time_step_fraction * (Verlet limit of the stiffest damped contact mode, " +
+          num(min_stable_step) + " s) = " + num(limit) + " s (contact time " + num(contact_time()) +
           " s); set Options::allow_unstable_time_step = true to override");
   }
-  double contact_time() const { return M_PI * std::sqrt(0.5 * material.mass / material.normal_stiffness); }
+  // Shortest pair contact time and Verlet limit over the particles added so far (disk values while empty).
+  double min_contact_time = 0, min_stable_step = 0;
+  double contact_time() const { return min_contact_time; }
 
   void configure() {
     material.validate();
     options.validate();
+    if (p.size() == 0) {
+      min_contact_time = pair_contact_time(material, 1.0, 1.0);
+      min_stable_step = pair_stable_time_step(material, 1.0, 1.0);
+    }
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const double nn = walls[w].nx * walls[w].nx + walls[w].ny * walls[w].ny;
       if (!(std::fabs(nn - 1.0) < 1e-12) || !std::isfinite(walls[w].offset))
@@ -570,6 +576,31 @@ void System::Impl::run(std::uint64_t nsteps) {
   if (max_disp2 > lim2) neighbours_valid = false;
 }
 
+double pair_contact_time(const Material& material, double a, double b) {
+  const double m = material.mass, I = m * (a * a + b * b) / 4;
+  const double lever = a - b;  // largest distance from a centre to the line of the normal force
+  return M_PI / std::sqrt(material.normal_stiffness * (2 / m + 2 * lever * lever / I));
+}
+
+namespace {
+// Velocity-Verlet limit of x'' + g x' + w^2 x = 0 (g from the half-step velocity):
+// dt < 2/w (sqrt(1 + z^2) - z), z = g / (2 w).
+double damped_verlet_limit(double w2, double g) {
+  const double w = std::sqrt(w2), z = g / (2 * w);
+  return 2 / w * (std::sqrt(1 + z * z) - z);
+}
+}  // namespace
+
+double pair_stable_time_step(const Material& mt, double a, double b) {
+  const double m = mt.mass, I = m * (a * a + b * b) / 4, k = mt.normal_stiffness, kt = mt.tangential_ratio * k;
+  const double ln2 = (a - b) * (a - b), lt2 = a * a;  // lever arms^2: normal force <= a - b, tangential <= a
+  const double pn = 2 / m + 2 * ln2 / I, pt = 2 / m + 2 * lt2 / I;  // 1/m_eff of a pair
+  const double wn = 1 / m + ln2 / I, wt = 1 / m + lt2 / I;          // 1/m_eff against a wall
+  return std::min({damped_verlet_limit(k * pn, mt.normal_damping * pn), damped_verlet_limit(kt * pt, 0.0),
+                   damped_verlet_limit(k * wn, mt.normal_damping * wn),
+                   damped_verlet_limit(kt * wt, mt.wall_tangential_damping * wt)});
+}
+
 System::System(ShapeKind shape, const Material& material, const Options& options, std::vector<Wall> walls)
     : impl_(new Impl{}) {
   impl_->shape = shape;
@@ -590,6 +621,11 @@ System::System(const State& state, const Material& material, const Options& opti
     throw std::invalid_argument("janssen::md::System: argument state.particles is invalid: expected all arrays of "
                                 "length " + std::to_string(n));
   m.p = s;
+  for (std::size_t i = 0; i < n; ++i) {
+    m.min_contact_time = std::min(m.min_contact_time, pair_contact_time(material, s.a[i], s.b[i]));
+    m.min_stable_step = std::min(m.min_stable_step, pair_stable_time_step(material, s.a[i], s.b[i]));
+  }
+  m.check_time_step();
   m.time = state.time;
   m.steps = state.steps;
   m.shape_m.resize(m.shape == ShapeKind::ellipse ? n : 0);
@@ -685,6 +721,20 @@ std::size_t System::add_particle(const ParticleSpec& s) {
   Impl& m = *impl_;
   Particles& p = m.p;
   const double mass = m.material.mass;
+  const double step_limit = pair_stable_time_step(m.material, s.a, s.b);
+  if (step_limit < m.min_stable_step) {  // a stiffer shape: the time step must still be stable for it
+    const double old = m.min_stable_step, old_tc = m.min_contact_time;
+    m.min_stable_step = step_limit;
+    m.min_contact_time = std::min(m.min_contact_time, pair_contact_time(m.material, s.a, s.b));
+    try {
+      m.check_time_step();
+    } catch (const std::invalid_argument& e) {
+      m.min_stable_step = old;
+      m.min_contact_time = old_tc;
+      throw std::invalid_argument(std::string("janssen::md::System::add_particle: argument spec.(a, b) = (") +
+                                  num(s.a) + ", " + num(s.b) + ") is invalid for the time step: " + e.what());
+    }
+  }
   p.x.push_back(s.x);
   p.y.push_back(s.y);
   p.angle.push_back(s.angle);
@@ -858,6 +908,6 @@ State System::state() const {
 }
 
 double System::contact_time() const { return impl_->contact_time(); }
-double System::max_stable_time_step() const { return impl_->options.max_time_step_fraction * contact_time(); }
+double System::max_stable_time_step() const { return impl_->options.max_time_step_fraction * impl_->min_stable_step; }
 
 }  // namespace janssen::md

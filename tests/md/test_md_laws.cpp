@@ -97,3 +97,36 @@ TEST_CASE("md validation: an unstable time step is refused unless overridden", "
   CHECK_THROWS_AS(s.set_options(bad), std::invalid_argument);
   CHECK(s.options().time_step == 1e-5);  // unchanged after the refused update
 }
+
+TEST_CASE("md validation: the time-step limit accounts for the rotation of ellipses under the normal force",
+          "[md]") {
+  // Pair normal mode omega^2 = k (2/m + 2 (a - b)^2 / I), I = m (a^2 + b^2)/4; disks: 2k/m.
+  const Material mat;
+  const double disk = M_PI * std::sqrt(0.005 / 1.8e5);
+  CHECK(pair_contact_time(mat, 0.01, 0.01) == Approx(disk).epsilon(1e-15));
+  const double a = 0.015, b = 0.01 / 1.5;  // e = 2.25, ab = 1 cm^2
+  const double I = 0.01 * (a * a + b * b) / 4;
+  const double expected = M_PI / std::sqrt(1.8e5 * (2 / 0.01 + 2 * (a - b) * (a - b) / I));
+  CHECK(pair_contact_time(mat, a, b) == Approx(expected).epsilon(1e-14));
+  CHECK(pair_contact_time(mat, a, b) / disk == Approx(0.7017).epsilon(1e-4));
+  // The undamped tangential mode (alpha k, lever a) binds for a stiff enough tangential spring.
+  Material stiff_t = mat;
+  stiff_t.tangential_ratio = 4.0;
+  CHECK(pair_stable_time_step(stiff_t, 0.01, 0.01) == Approx(2 / std::sqrt(4.0 * 1.8e5 * 6 / 0.01)).epsilon(1e-14));
+  CHECK(pair_stable_time_step(mat, 0.01, 0.01) == Approx(1.784e-4).epsilon(1e-3));
+  // 7e-5 s is accepted for disks but not for e = 2.25 ellipses (limit 4.21e-5 s): refused on add.
+  Options o;
+  o.time_step = 7e-5;
+  System ell(ShapeKind::ellipse, mat, o);
+  CHECK_THROWS_WITH(ell.add_particle({0, 0, 0, 0, 0, 0, a, b}), Catch::Contains("spec.(a, b)") &&
+                                                                    Catch::Contains("time_step"));
+  CHECK(ell.size() == 0);
+  o.time_step = 4e-5;
+  System ok(ShapeKind::ellipse, mat, o);
+  CHECK_NOTHROW(ok.add_particle({0, 0, 0, 0, 0, 0, a, b}));
+  // Damped pair normal mode binds: 2/w (sqrt(1 + z^2) - z), w^2 = k / m_eff, z = nu / (2 m_eff w).
+  const double inv = 2 / 0.01 + 2 * (a - b) * (a - b) / I, w = std::sqrt(1.8e5 * inv), z = 40 * inv / (2 * w);
+  CHECK(pair_stable_time_step(mat, a, b) == Approx(2 / w * (std::sqrt(1 + z * z) - z)).epsilon(1e-14));
+  CHECK(ok.max_stable_time_step() == Approx(0.42 * pair_stable_time_step(mat, a, b)).epsilon(1e-14));
+  CHECK(ok.max_stable_time_step() == Approx(4.21e-5).epsilon(2e-3));
+}

@@ -1,7 +1,7 @@
 // md_benchmark: throughput of the janssen::md engine on a settled bed, in particle-steps per second.
 //   md_benchmark --shape disk|ellipse --aspect E --particles N --steps S --threads T
 // Builds a jittered lattice bed in a flat-bottomed silo (width from the paper's Table 1 for the
-// aspect ratio, else 0.40 m), settles it (not timed: 1 s at dt = 5e-5, then dt = 1e-5 until the
+// aspect ratio, else 0.40 m), settles it (not timed: 1 s at dt = 4e-5, then dt = 1e-5 until the
 // kinetic energy per particle is below 1e-9 J or 5e4 steps), then times S steps at dt = 1e-5.
 // The last line is `particle_steps_per_second: <value>`.
 #include <CLI/CLI.hpp>
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
 
     md::Options o;
     o.threads = threads;
-    o.time_step = 5e-5;
+    o.time_step = 4e-5;  // below the e = 2.25 ellipse limit 4.21e-5 s (docs/md.md)
     md::System sys(kind, md::Material{}, o, md::silo_walls(R));
     // Jittered lattice of pitch 2a + 0.2 b, random angles and velocities in [-0.05, 0.05] m/s.
     const double gap = 0.2 * b, pitch = 2 * a + gap;
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     std::printf("shape: %s\naspect: %.17g\nparticles: %zu\nsilo_width_m: %.17g\nthreads: %d\n", shape.c_str(), aspect,
                 particles, width, threads);
     const auto t0 = std::chrono::steady_clock::now();
-    sys.step(20000);  // 1 s at dt = 5e-5
+    sys.step(25000);  // 1 s at dt = 4e-5
     o.time_step = 1e-5;
     sys.set_options(o);
     std::uint64_t relax = 0;

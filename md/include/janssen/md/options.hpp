@@ -28,10 +28,11 @@ struct Options {
   Integrator integrator = Integrator::velocity_verlet;
   int threads = 1;                       // OpenMP threads for the force loop (>= 1)
   double neighbour_skin = 0.002;         // Verlet-list skin [m]; rebuild when a particle moved skin/2
-  // Stability check: refuse dt > max_time_step_fraction * pi sqrt(m_eff / k), m_eff = m/2
-  // (pair contact time without damping). 1/7 accepts 7e-5 s and refuses 1e-4 s for the paper's
-  // material (contact time 5.24e-4 s), matching the LAMMPS dt scan on a 2601-disk bed.
-  double max_time_step_fraction = 1.0 / 7.0;
+  // Stability check: refuse dt > max_time_step_fraction * pair_stable_time_step (system.hpp), the
+  // Verlet limit of the stiffest damped contact mode. 0.42 accepts 7e-5 s and refuses 1e-4 s for
+  // disks of the paper's material (limit 1.78e-4 s), matching the LAMMPS dt scan on a 2601-disk
+  // bed; for e = 2.25 ellipses it accepts up to 4.2e-5 s (at 7e-5 s their piles ring, docs/md.md).
+  double max_time_step_fraction = 0.42;
   bool allow_unstable_time_step = false; // true: skip the check (e.g. the paper's dt = 1e-4 phase)
   TangentialSlip tangential_slip = TangentialSlip::reset_to_cap;
   EllipseForce ellipse_force = EllipseForce::contact_normal;

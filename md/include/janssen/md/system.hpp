@@ -38,6 +38,20 @@ struct State {
   std::vector<std::uint8_t> sleeping;
 };
 
+// Undamped contact time pi / omega of two congruent particles (semi-axes a >= b, mass m, inertia
+// I = m (a^2 + b^2)/4) in their normal mode, omega^2 = k (2/m + 2 (a - b)^2 / I) [s]: the lever arm
+// of the normal force about a centre is at most a - b, so ellipses rotate under it. Disks (a = b):
+// pi sqrt(m / 2k) = 5.24e-4 s for the paper's material; e = 1.21, 2.25, 3.00, 4.00: 0.966, 0.702,
+// 0.620, 0.566 x that.
+double pair_contact_time(const Material& material, double a, double b);
+// Velocity-Verlet stability limit of the stiffest contact mode of such particles [s]: the minimum of
+// 2/w (sqrt(1 + z^2) - z), z = g / 2w, over the pair normal mode (w^2 = k/m_eff, g = nu/m_eff), the
+// pair tangential mode (alpha k, undamped, lever <= a) and the same two against a wall (wall
+// tangential damper). Disks: 1.78e-4 s; e = 1.21, 2.25, 3.00, 4.00: 1.69e-4, 1.00e-4, 8.13e-5,
+// 6.94e-5 s (the damped pair normal mode binds). The engine accepts dt up to
+// Options::max_time_step_fraction times this.
+double pair_stable_time_step(const Material& material, double a, double b);
+
 class System {
  public:
   // Throws std::invalid_argument if material or options fail validate(), a wall normal is not a
@@ -84,7 +98,10 @@ class System {
 
   State state() const;
 
-  // Undamped contact time pi sqrt(m_eff / k), m_eff = m/2 [s], and the largest dt accepted.
+  // Shortest undamped pair contact time over the particles (pair_contact_time; the disk value
+  // while empty) [s], and the largest dt accepted: max_time_step_fraction x the smallest
+  // pair_stable_time_step over the particles.
+  // add_particle and the State constructor refuse a particle whose contact time makes dt unstable.
   double contact_time() const;
   double max_stable_time_step() const;
 
