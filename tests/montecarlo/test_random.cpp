@@ -67,6 +67,9 @@ TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for 
   const auto obs = req.observation_depths();
   JumpSeriesSolver series(p, obs);
   CHECK(identical(run_monte_carlo(series, req, one), run_monte_carlo(series, req, two)));
+  // Streaming estimators: chunk accumulators merged in path order.
+  CHECK(identical(run_control_variate(series, req, one), run_control_variate(series, req, two)));
+  CHECK(identical(run_randomized_truncation(series, req, one), run_randomized_truncation(series, req, two)));
   GridSolver grid(p, obs, GridOptions{0.25});
   CHECK(identical(run_monte_carlo(grid, req, one), run_monte_carlo(grid, req, two)));
   CHECK(identical(run_richardson(grid, req, one), run_richardson(grid, req, two)));

@@ -102,6 +102,73 @@ TEST_CASE("series: mean, variance, covariance and window moments match the 40-di
   }
 }
 
+TEST_CASE("series: the control-variate path is the plain path, and its control has the coarser truncation's moments",
+          "[janssen][montecarlo][statistical]") {
+  const Row& r = kRows[2];
+  const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
+  const MomentRequest q = request_for(r);
+  const JumpSeriesSolver s(p, q.observation_depths());
+  const std::size_t n = s.depths().size();
+  std::vector<double> plain(n), out(n), control(n);
+  PathWorkspace ws;
+  double sum = 0, sum2 = 0;
+  const int paths = 20000;
+  for (int i = 0; i < paths; ++i) {
+    s.solve_path(ws, 5, i, plain.data());
+    s.solve_path_control(5, i, out.data(), control.data());
+    REQUIRE(out == plain);
+    sum += control[0];
+    sum2 += control[0] * control[0];
+  }
+  // The control process alone: its sample mean against control_mean within 5 SE.
+  const double m = sum / paths, se = std::sqrt((sum2 / paths - m * m) / (paths - 1));
+  INFO("control mean " << m << " +- " << se << " exact " << s.control_mean(s.depths()[0]));
+  CHECK(std::abs(m - s.control_mean(s.depths()[0])) < kK * se);
+  CHECK(s.control_mean(r.x) != s.simulated_mean(r.x));
+}
+
+TEST_CASE("series: the control-variate estimator matches the closed forms within 5 SE with a smaller SE than plain",
+          "[janssen][montecarlo][statistical]") {
+  RunOptions o;
+  o.max_paths = 50000;
+  o.threads = 2;
+  o.seed = 20261213;
+  for (const Row& r : kRows) {
+    const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
+    const MomentRequest q = request_for(r);
+    const JumpSeriesSolver s(p, q.observation_depths());  // bias tolerance 1e-4, far below the SEs
+    const MonteCarloResult cv = run_control_variate(s, q, o);
+    check_against_row(cv, r);
+    const MonteCarloResult plain = run_monte_carlo(s, q, o);
+    INFO("SE of the variance: control variate " << cv.variance[0].se << ", plain " << plain.variance[0].se);
+    CHECK(cv.variance[0].se < plain.variance[0].se);
+    CHECK(cv.mean[0].se < plain.mean[0].se);
+  }
+}
+
+TEST_CASE("series: randomized truncation is unbiased where the coarse truncation it starts from is not",
+          "[janssen][montecarlo][statistical]") {
+  RunOptions o;
+  o.max_paths = 100000;
+  o.threads = 2;
+  o.seed = 20261214;
+  const Row& r = kRows[2];
+  const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
+  const MomentRequest q = request_for(r);
+  JumpSeriesOptions so;
+  so.bias_tolerance = 5e-2;  // level 0 alone: relative bias up to 5 %
+  const JumpSeriesSolver s(p, q.observation_depths(), so);
+  const MonteCarloResult rg = run_randomized_truncation(s, q, o);
+  check_against_row(rg, r);
+  // The level-0 truncation's exact bias is more than 5 SE of the randomized estimate.
+  const double bias_mean = std::abs(s.simulated_mean(r.x) - r.mean), bias_var = std::abs(s.simulated_variance(r.x) - r.var);
+  INFO("level-0 bias: mean " << bias_mean << " (SE " << rg.mean[0].se << "), var " << bias_var << " (SE "
+                             << rg.variance[0].se << ")");
+  CHECK((bias_mean > kK * rg.mean[0].se || bias_var > kK * rg.variance[0].se));
+  // Level draw: P(N >= k) = q^k.
+  CHECK(s.level_probability(3) == 0.125);
+}
+
 TEST_CASE("grid: the Monte Carlo mean matches the scheme's exact expectation beta(d) E S(x)",
           "[janssen][montecarlo][statistical]") {
   // At d = 1 the first-order bias is visible: beta - 1 = -3.2e-3 at the paper point.
@@ -364,6 +431,18 @@ TEST_CASE("estimators and solvers: bad options throw invalid_argument or domain_
   MlmcOptions ml;
   ml.min_levels = 1;
   CHECK(message_of([&] { run_mlmc(p, q, ml, RunOptions{}); }).find("min_levels") != std::string::npos);
+  CHECK(message_of([&] { JumpSeriesOptions o; o.control_fraction = 1; JumpSeriesSolver(p, {1.0}, o); })
+            .find("control_fraction") != std::string::npos);
+  CHECK(message_of([&] { JumpSeriesOptions o; o.level_survival = 0.2; JumpSeriesSolver(p, {1.0}, o); })
+            .find("level_survival") != std::string::npos);
+  const JumpSeriesSolver series(p, {1.0});
+  MomentRequest qq = q;
+  qq.quantile_levels = {0.5};
+  CHECK(message_of([&] { run_control_variate(series, qq, RunOptions{}); }).find("quantile") != std::string::npos);
+  qq.quantile_levels.clear();
+  qq.max_raw_moment = 2;
+  CHECK(message_of([&] { run_randomized_truncation(series, qq, RunOptions{}); }).find("max_raw_moment") !=
+        std::string::npos);
 }
 
 TEST_CASE("grid: graded surface cells are about g x long, bisections halve every cell and keep the depths",

@@ -1,4 +1,5 @@
 // `janssen simulate`: Monte Carlo moments of S(x) with standard errors beside the closed forms.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -27,11 +28,11 @@ namespace janssen::cli {
 namespace {
 
 struct SimulateArgs {
-  double kappa = 0, intensity = 0, h = 0.5, target_se = 0, cell = 0, bias_tolerance = 1e-4;
+  double kappa = 0, intensity = 0, h = 0.5, target_se = 0, cell = 0, bias_tolerance = 0, control_fraction = 0.5;  // bias 0 = from the SE
   std::vector<double> depths;
   std::uint64_t paths = 0, max_paths = 10000000, seed = 1;
   int threads = 1;
-  std::string solver = "series", target = "mean", out, json;
+  std::string solver = "series", target = "mean", out, json, estimator = "plain";
   bool richardson = false, force = false;
 };
 
@@ -153,6 +154,24 @@ void write_h5(const std::filesystem::path& path, bool force, const SimulateArgs&
   }
 }
 
+// Default series truncation: relative bias <= 1/4 of the relative SE asked for, so the bias
+// adds at most 3% to the RMSE (sqrt(1 + 1/16)). With --paths N the relative SE of a variance is
+// about sqrt(2 / N) (normal kurtosis); with --target-se E it is E over the closed form of the
+// target quantity (smallest over the depths). Clamped to [1e-6, 1e-2].
+double series_bias_tolerance(const SimulateArgs& a, const NoiseParameters& p) {
+  double rel = 0;
+  if (a.paths > 0) {
+    rel = std::sqrt(2.0 / static_cast<double>(a.paths));
+  } else {
+    rel = INFINITY;
+    for (double x : a.depths) {
+      const double q = a.target == "var" ? variance(p, x) : mean(p, x);
+      if (q > 0) rel = std::min(rel, a.target_se / q);
+    }
+  }
+  return std::min(1e-2, std::max(1e-6, 0.25 * rel));
+}
+
 void run_simulate(const SimulateArgs& a) {
   const NoiseParameters p = NoiseParameters::from_kappa_intensity(a.kappa, a.intensity);
   for (double x : a.depths)
@@ -182,8 +201,17 @@ void run_simulate(const SimulateArgs& a) {
   mc::MonteCarloResult r;
   if (a.solver == "series") {
     mc::JumpSeriesOptions o;
-    o.bias_tolerance = a.bias_tolerance;
-    r = mc::run_monte_carlo(mc::JumpSeriesSolver(p, obs, o), req, ro);
+    o.bias_tolerance = a.bias_tolerance > 0 ? a.bias_tolerance : series_bias_tolerance(a, p);
+    o.control_fraction = a.control_fraction;
+    const mc::JumpSeriesSolver series(p, obs, o);
+    fmt::print("series: relative bias tolerance {:.3g}, {:.4g} jumps per unit depth (ell = {:.4g})\n",
+               o.bias_tolerance, series.jump_rate(), series.log_inverse_truncation());
+    if (a.estimator == "control")
+      r = mc::run_control_variate(series, req, ro);
+    else if (a.estimator == "randomized")
+      r = mc::run_randomized_truncation(series, req, ro);
+    else
+      r = mc::run_monte_carlo(series, req, ro);
   } else if (a.solver == "grid") {
     mc::GridSolver g(p, obs, mc::GridOptions{a.cell > 0 ? a.cell : 0.05});
     r = a.richardson ? mc::run_richardson(g, req, ro) : mc::run_monte_carlo(g, req, ro);
@@ -240,7 +268,16 @@ void register_simulate(CLI::App& app) {
   sub->add_option("--solver", args->solver, "path solver")->capture_default_str()->check(CLI::IsMember({"series", "grid", "mlmc", "cvode"}));
   sub->add_option("--cell", args->cell, "cell size (grid, cvode: 0.05; mlmc level 0: 0.5)")->check(CLI::PositiveNumber);
   sub->add_flag("--richardson", args->richardson, "grid: Richardson extrapolation 2 m(d/2) - m(d)");
-  sub->add_option("--bias-tol", args->bias_tolerance, "series: relative truncation bias of mean and variance")->capture_default_str();
+  sub->add_option("--bias-tol", args->bias_tolerance,
+                  "series: relative truncation bias of mean and variance (default: 1/4 of the relative SE, "
+                  "sqrt(2/N) with --paths N)")->check(CLI::Range(1e-15, 0.5));
+  sub->add_option("--estimator", args->estimator,
+                  "series: plain; control (control variate: the same path truncated at half the level, exact "
+                  "moments); randomized (Rhee-Glynn, unbiased)")->capture_default_str()
+      ->check(CLI::IsMember({"plain", "control", "randomized"}));
+  sub->add_option("--control-fraction", args->control_fraction,
+                  "series control variate: truncation level of the control as a fraction of the series' level")
+      ->capture_default_str()->check(CLI::Range(1e-3, 0.999));
   sub->add_option("--seed", args->seed, "random seed")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads")->capture_default_str();
   sub->add_option("--out", args->out, "write the table to file.csv or file.h5");

@@ -60,6 +60,7 @@ double jump_events(const NoiseParameters& p, std::uint64_t paths, double length)
 
 struct Config {
   std::uint64_t series_paths, series_paths_dense, series_paths_sparse, grid_paths, mlmc_paths, cvode_paths, bias_paths;
+  double mlmc_rel_rmse;  // multilevel target RMSE relative to E S(deepest depth)
   std::vector<double> depths, cvode_depths;
   std::size_t cvode_points;  // CVODE on the first n points of cvode_order
 };
@@ -104,12 +105,13 @@ int main(int argc, char** argv) {
   double alpha = 0.01;
   std::uint64_t seed = 20261213;
   int threads = 2;
-  std::string csv;
+  std::string csv, only;
   app.add_flag("--quick", quick, "small path counts (under a minute on 2 cores); CVODE on 3 points, depths <= 5");
   app.add_option("--alpha", alpha, "family-wise false-alarm rate")->capture_default_str()->check(CLI::Range(1e-12, 0.5));
   app.add_option("--seed", seed, "random seed")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--csv", csv, "also write every check to this CSV file");
+  app.add_option("--only", only, "run only the points whose name contains this text (e.g. 'kappa=2')");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -127,9 +129,9 @@ int main(int argc, char** argv) {
     const std::vector<std::size_t> cvode_order = {0, 6, 4, 1, 2, 3, 5};
     Config cfg;
     if (quick)
-      cfg = {20000, 1000, 1000000, 10000, 40000, 400, 20000, {0.1, 0.5, 1, 2, 5, 10, 20}, {0.1, 0.5, 1, 2, 5}, 3};
+      cfg = {20000, 1000, 1000000, 10000, 400000, 400, 20000, 3e-3, {0.1, 0.5, 1, 2, 5, 10, 20}, {0.1, 0.5, 1, 2, 5}, 3};
     else
-      cfg = {400000, 20000, 4000000, 200000, 2000000, 4000, 400000, {0.1, 0.5, 1, 2, 5, 10, 20},
+      cfg = {400000, 20000, 4000000, 200000, 8000000, 4000, 400000, 1.5e-3, {0.1, 0.5, 1, 2, 5, 10, 20},
              {0.1, 0.5, 1, 2, 5, 10, 20}, 7};
     const std::vector<double> windows = {0.2, 0.5, 0.8};
 
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
     ro.threads = threads;
     for (std::size_t ip = 0; ip < points.size(); ++ip) {
       const Point& pt = points[ip];
+      if (!only.empty() && pt.name.find(only) == std::string::npos) continue;
       mc::MomentRequest req;
       req.depths = cfg.depths;
       req.windows = windows;
@@ -168,17 +171,29 @@ int main(int argc, char** argv) {
       ro.max_paths = cfg.grid_paths;
       add_result(checks, pt, mc::run_richardson(mc::GridSolver(pt.p, obs, go), req, ro));
 
-      // Multilevel: 4 levels, d = 0.4 ... 0.05 (graded as above), budget split by N_l ~ sqrt(V_l / C_l).
+      // Multilevel, adaptive (Giles): d_0 = 0.4 (graded as above), levels added until the bias
+      // estimate of E S(20) is below eps / sqrt(2), samples N_l from V_l and C_l for RMSE eps;
+      // eps = mlmc_rel_rmse x E S(20) (closed form used only as the scale of the target).
       mc::MlmcOptions mo;
       mo.coarse_cell = 0.4;
       mo.surface_grading = 0.1;
-      mo.min_levels = 4;
-      mo.max_levels = 4;
+      mo.min_levels = 3;
+      mo.max_levels = 12;
       mo.pilot_paths = 1000;
+      mo.target = mc::TargetQuantity::mean;
+      mo.target_rmse = cfg.mlmc_rel_rmse * mean(pt.p, req.depths.back());
       ro.max_paths = cfg.mlmc_paths;
       mc::MomentRequest mreq = req;
       mreq.max_raw_moment = 0;
-      add_result(checks, pt, mc::run_mlmc(pt.p, mreq, mo, ro));
+      const mc::MonteCarloResult mr = mc::run_mlmc(pt.p, mreq, mo, ro);
+      add_result(checks, pt, mr);
+      {
+        std::string lv;
+        for (auto n : mr.level_paths) lv += " " + std::to_string(n);
+        notes.push_back(fmt::format("{}: multilevel target RMSE {:.3g} on E S({:g}): {} levels, paths per level{}; "
+                                    "bias estimate {:.3g}; {}", pt.name, mo.target_rmse, req.depths.back(),
+                                    mr.level_paths.size(), lv, mr.bias_estimate, mr.message));
+      }
 
       // CVODE (cells 0.05 graded as above, rtol 1e-6) on a subset in quick mode.
       bool run_cvode = false;

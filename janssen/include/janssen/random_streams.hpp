@@ -8,7 +8,7 @@ namespace janssen::streams {
 
 enum StreamId : std::uint64_t {
   kJumpSeries = 1,        // mc::JumpSeriesSolver: jump positions and sizes
-  kJumpSeriesLevel = 2,   // mc::JumpSeriesSolver randomized truncation (reserved)
+  kJumpSeriesLevel = 2,   // mc::JumpSeriesSolver::solve_path_levels (randomized truncation)
   kGrid = 3,              // mc::GridSolver, mc::run_richardson: cell increments
   kMultilevel = 4,        // mc::run_mlmc: substream = level
   kCvode = 5,             // mc::CvodeSolver: cell increments of the noise field

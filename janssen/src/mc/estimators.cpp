@@ -5,6 +5,7 @@
 #include <exception>
 #include <functional>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -613,6 +614,299 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
     r.raw_moments.push_back(row);
   }
   return r;
+}
+
+
+namespace {
+
+// Running means and selected co-moments of a vector v (Welford per path, Chan's merge).
+struct Accumulator {
+  double n = 0;
+  std::vector<double> mean, comoment;  // comoment[k] = sum (v_p - m_p)(v_q - m_q) for pairs[k]
+  Accumulator(std::size_t dim, std::size_t npairs) : mean(dim, 0.0), comoment(npairs, 0.0) {}
+  void add(const std::vector<double>& v, const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+           std::vector<double>& delta) {
+    n += 1;
+    for (std::size_t p = 0; p < v.size(); ++p) {
+      delta[p] = v[p] - mean[p];
+      mean[p] += delta[p] / n;
+    }
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      comoment[k] += delta[pairs[k].first] * (v[pairs[k].second] - mean[pairs[k].second]);
+  }
+  void merge(const Accumulator& o, const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
+    if (o.n == 0) return;
+    const double n_all = n + o.n, w = n * o.n / n_all;
+    std::vector<double> d(mean.size());
+    for (std::size_t p = 0; p < mean.size(); ++p) {
+      d[p] = o.mean[p] - mean[p];
+      mean[p] += d[p] * o.n / n_all;
+    }
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      comoment[k] += o.comoment[k] + d[pairs[k].first] * d[pairs[k].second] * w;
+    n = n_all;
+  }
+};
+
+// A smooth function of the means: value and gradient over v.
+struct Form {
+  double value = 0;
+  std::vector<std::pair<std::size_t, double>> grad;
+};
+
+// Layout of v: a_i for the n observation depths, then b_p for the listed (i <= j) pairs.
+struct SecondOrderLayout {
+  std::size_t n = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> b_pairs;  // (i, j), i <= j
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> b_index;
+  std::size_t b(std::size_t i, std::size_t j) {
+    if (i > j) std::swap(i, j);
+    auto it = b_index.find({i, j});
+    if (it != b_index.end()) return n + it->second;
+    b_index[{i, j}] = b_pairs.size();
+    b_pairs.push_back({i, j});
+    return n + b_pairs.size() - 1;
+  }
+  std::size_t b_of(std::size_t i, std::size_t j) const {
+    if (i > j) std::swap(i, j);
+    return n + b_index.at({i, j});
+  }
+  std::size_t dim() const { return n + b_pairs.size(); }
+};
+
+// fill(path, pairs, a, b): a[i] for every observation depth, b[k] for pairs[k] = (i, j).
+using SecondOrderFill = std::function<void(std::uint64_t, const std::vector<std::pair<std::size_t, std::size_t>>&,
+                                           std::vector<double>&, std::vector<double>&)>;
+
+MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest& req, const RunOptions& opt,
+                                  const char* fn, const std::string& name, const std::vector<double>& mu,
+                                  const std::function<double(std::size_t, std::size_t)>& known_second,
+                                  const SecondOrderFill& fill) {
+  req.validate();
+  opt.validate();
+  if (req.max_raw_moment > 0) check::fail(fn, "request.max_raw_moment", req.max_raw_moment, "0 (raw moments are not estimated here)");
+  if (!req.quantile_levels.empty())
+    check::fail(fn, "request.quantile_levels[0]", req.quantile_levels[0], "no quantiles (samples are not stored)");
+  const Index ix = map_depths(solver, req, fn);
+  const std::size_t nd = req.depths.size(), nw = req.windows.size();
+  SecondOrderLayout lay;
+  lay.n = solver.depths().size();
+  for (std::size_t j = 0; j < nd; ++j) {
+    lay.b(ix.at[j], ix.at[j]);
+    for (std::size_t w = 0; w < nw; ++w) {
+      lay.b(ix.at_h[w][j], ix.at_h[w][j]);
+      lay.b(ix.at[j], ix.at_h[w][j]);
+    }
+  }
+  if (req.covariance)
+    for (std::size_t i = 0; i < nd; ++i)
+      for (std::size_t j = i + 1; j < nd; ++j) lay.b(ix.at[i], ix.at[j]);
+  std::vector<double> M(lay.b_pairs.size());
+  for (std::size_t k = 0; k < M.size(); ++k) M[k] = known_second(lay.b_pairs[k].first, lay.b_pairs[k].second);
+
+  // Forms in a fixed order from the current means: mean[j], var[j], window mean/var [w][j], cov.
+  auto cov_form = [&](const Accumulator& acc, std::size_t i, std::size_t j) {
+    const std::size_t bi = lay.b_of(i, j);
+    const double Ei = mu[i] + acc.mean[i], Ej = mu[j] + acc.mean[j];
+    Form f;
+    f.value = M[bi - lay.n] + acc.mean[bi] - Ei * Ej;
+    f.grad = {{bi, 1.0}, {i, -Ej}, {j, -Ei}};
+    return f;
+  };
+  auto forms = [&](const Accumulator& acc) {
+    std::vector<Form> out;
+    for (std::size_t j = 0; j < nd; ++j) out.push_back({mu[ix.at[j]] + acc.mean[ix.at[j]], {{ix.at[j], 1.0}}});
+    for (std::size_t j = 0; j < nd; ++j) out.push_back(cov_form(acc, ix.at[j], ix.at[j]));
+    for (std::size_t w = 0; w < nw; ++w)
+      for (std::size_t j = 0; j < nd; ++j) {
+        const std::size_t a = ix.at[j], b = ix.at_h[w][j];
+        const double h = req.windows[w];
+        out.push_back({1 - ((mu[b] + acc.mean[b]) - (mu[a] + acc.mean[a])) / h, {{b, -1 / h}, {a, 1 / h}}});
+        // Var M_h = (C_bb + C_aa - 2 C_ab) / h^2.
+        Form v;
+        const double s = 1 / (h * h);
+        for (const auto& [fo, wt] : {std::pair<Form, double>{cov_form(acc, b, b), s},
+                                     {cov_form(acc, a, a), s}, {cov_form(acc, a, b), -2 * s}}) {
+          v.value += wt * fo.value;
+          for (const auto& [p, g] : fo.grad) v.grad.push_back({p, wt * g});
+        }
+        out.push_back(v);
+      }
+    if (req.covariance)
+      for (std::size_t i = 0; i < nd; ++i)
+        for (std::size_t j = i + 1; j < nd; ++j) out.push_back(cov_form(acc, ix.at[i], ix.at[j]));
+    return out;
+  };
+  // Co-moment pairs: every pair within a form's support (p <= q).
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> pair_index;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  {
+    Accumulator probe(lay.dim(), 0);
+    for (const Form& f : forms(probe))
+      for (const auto& gp : f.grad)
+        for (const auto& gq : f.grad) {
+          const std::pair<std::size_t, std::size_t> key{std::min(gp.first, gq.first), std::max(gp.first, gq.first)};
+          if (pair_index.emplace(key, pairs.size()).second) pairs.push_back(key);
+        }
+  }
+  auto comoment = [&](const Accumulator& acc, std::size_t p, std::size_t q) {
+    return acc.comoment[pair_index.at({std::min(p, q), std::max(p, q)})];
+  };
+  // Corrected value (unbiased product of means) and SE of a form.
+  auto estimate = [&](const Accumulator& acc, const Form& f) {
+    double v = 0;
+    for (const auto& [p, gp] : f.grad)
+      for (const auto& [q, gq] : f.grad) v += gp * gq * comoment(acc, p, q);
+    v /= (acc.n - 1);
+    return Estimate{f.value, std::sqrt(std::max(v, 0.0) / acc.n), 0.0};
+  };
+  auto correct = [&](const Accumulator& acc, std::size_t i, std::size_t j) {  // cov(a_i, a_j) / N
+    return comoment(acc, i, j) / ((acc.n - 1) * acc.n);
+  };
+
+  Accumulator total(lay.dim(), pairs.size());
+  const std::uint64_t chunk = opt.chunk_paths;
+  std::uint64_t done = 0, round = 8 * chunk;
+  StopReason reason = StopReason::budget_exhausted;
+  double se = std::numeric_limits<double>::infinity();
+  auto results = [&]() {
+    MonteCarloResult r;
+    r.solver = name;
+    r.depths = req.depths;
+    r.windows = req.windows;
+    r.window_mean.resize(nw);
+    r.window_variance.resize(nw);
+    r.paths = done;
+    const std::vector<Form> fs = forms(total);
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < nd; ++j) r.mean.push_back(estimate(total, fs[k++]));
+    for (std::size_t j = 0; j < nd; ++j) {
+      Estimate e = estimate(total, fs[k++]);
+      e.value += correct(total, ix.at[j], ix.at[j]);
+      r.variance.push_back(e);
+    }
+    for (std::size_t w = 0; w < nw; ++w)
+      for (std::size_t j = 0; j < nd; ++j) {
+        const std::size_t a = ix.at[j], b = ix.at_h[w][j];
+        const double h = req.windows[w];
+        r.window_mean[w].push_back(estimate(total, fs[k++]));
+        Estimate e = estimate(total, fs[k++]);
+        e.value += (correct(total, b, b) + correct(total, a, a) - 2 * correct(total, a, b)) / (h * h);
+        r.window_variance[w].push_back(e);
+      }
+    if (req.covariance) {
+      r.covariance.assign(nd, std::vector<Estimate>(nd));
+      for (std::size_t j = 0; j < nd; ++j) r.covariance[j][j] = r.variance[j];
+      for (std::size_t i = 0; i < nd; ++i)
+        for (std::size_t j = i + 1; j < nd; ++j) {
+          Estimate e = estimate(total, fs[k++]);
+          e.value += correct(total, ix.at[i], ix.at[j]);
+          r.covariance[i][j] = r.covariance[j][i] = e;
+        }
+    }
+    return r;
+  };
+  for (;;) {
+    const std::uint64_t end = std::min(opt.max_paths, done + round);
+    const std::uint64_t n_chunks = (end - done + chunk - 1) / chunk;
+    std::vector<Accumulator> parts(static_cast<std::size_t>(n_chunks), Accumulator(lay.dim(), pairs.size()));
+    const std::uint64_t begin = done;
+    for_paths(begin, end, opt, [&](std::uint64_t cb, std::uint64_t ce, int) {
+      Accumulator& acc = parts[static_cast<std::size_t>((cb - begin) / chunk)];
+      std::vector<double> a(lay.n), b(lay.b_pairs.size()), v(lay.dim()), delta(lay.dim());
+      for (std::uint64_t p = cb; p < ce; ++p) {
+        fill(p, lay.b_pairs, a, b);
+        for (std::size_t i = 0; i < lay.n; ++i) v[i] = a[i];
+        for (std::size_t k = 0; k < b.size(); ++k) v[lay.n + k] = b[k];
+        acc.add(v, pairs, delta);
+      }
+    });
+    for (const Accumulator& part : parts) total.merge(part, pairs);
+    done = end;
+    if (opt.target_se > 0) {
+      const MonteCarloResult r = results();
+      se = 0;
+      for (std::size_t j = 0; j < nd; ++j) {
+        const Estimate& e = opt.target == TargetQuantity::mean ? r.mean[j] : r.variance[j];
+        const double s = opt.target_relative ? e.se / std::abs(e.value) : e.se;
+        se = std::max(se, std::isfinite(s) ? s : std::numeric_limits<double>::infinity());
+      }
+      if (se <= opt.target_se) {
+        reason = StopReason::target_reached;
+        break;
+      }
+    }
+    if (done >= opt.max_paths) break;
+    round = done;
+  }
+  MonteCarloResult r = results();
+  r.reason = reason;
+  const char* what = opt.target == TargetQuantity::mean ? "mean" : "variance";
+  if (reason == StopReason::target_reached)
+    r.message = "target reached: largest " + std::string(opt.target_relative ? "relative " : "") + "SE of the " +
+                what + " " + check::format_value(se) + " <= " + check::format_value(opt.target_se) + " after " +
+                std::to_string(done) + " paths";
+  else if (opt.target_se > 0)
+    r.message = "path budget of " + std::to_string(opt.max_paths) + " exhausted; largest SE of the " + what + " " +
+                check::format_value(se) + " > target " + check::format_value(opt.target_se);
+  else
+    r.message = "fixed path budget of " + std::to_string(opt.max_paths) + " paths done";
+  return r;
+}
+
+}  // namespace
+
+MonteCarloResult run_control_variate(const JumpSeriesSolver& solver, const MomentRequest& request,
+                                     const RunOptions& options) {
+  const std::vector<double>& obs = solver.depths();
+  std::vector<double> mu(obs.size());
+  for (std::size_t i = 0; i < obs.size(); ++i) mu[i] = solver.control_mean(obs[i]);
+  auto second = [&](std::size_t i, std::size_t j) {
+    return solver.control_covariance(obs[i], obs[j]) + mu[i] * mu[j];
+  };
+  return run_second_order(solver, request, options, "janssen::mc::run_control_variate", "series+control", mu, second,
+                          [&](std::uint64_t p, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
+                              std::vector<double>& a, std::vector<double>& b) {
+                            thread_local std::vector<double> S, Sc;
+                            S.resize(obs.size());
+                            Sc.resize(obs.size());
+                            solver.solve_path_control(options.seed, p, S.data(), Sc.data());
+                            for (std::size_t i = 0; i < obs.size(); ++i) a[i] = S[i] - Sc[i];
+                            for (std::size_t k = 0; k < b_pairs.size(); ++k) {
+                              const auto [i, j] = b_pairs[k];
+                              b[k] = S[i] * S[j] - Sc[i] * Sc[j];
+                            }
+                          });
+}
+
+MonteCarloResult run_randomized_truncation(const JumpSeriesSolver& solver, const MomentRequest& request,
+                                           const RunOptions& options) {
+  const std::vector<double>& obs = solver.depths();
+  const std::size_t nz = obs.size();
+  const std::vector<double> zero(nz, 0.0);
+  std::vector<double> weight(static_cast<std::size_t>(solver.max_level()) + 1);
+  for (int k = 0; k <= solver.max_level(); ++k) weight[static_cast<std::size_t>(k)] = 1 / solver.level_probability(k);
+  return run_second_order(solver, request, options, "janssen::mc::run_randomized_truncation", "series+randomized",
+                          zero, [](std::size_t, std::size_t) { return 0.0; },
+                          [&](std::uint64_t p, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
+                              std::vector<double>& a, std::vector<double>& b) {
+                            thread_local std::vector<double> rows;
+                            rows.resize((weight.size()) * nz);
+                            const int N = solver.solve_path_levels(options.seed, p, rows.data());
+                            for (std::size_t i = 0; i < nz; ++i) a[i] = rows[i];
+                            for (std::size_t k = 0; k < b_pairs.size(); ++k)
+                              b[k] = rows[b_pairs[k].first] * rows[b_pairs[k].second];
+                            for (int l = 1; l <= N; ++l) {
+                              const double* f = &rows[static_cast<std::size_t>(l) * nz];
+                              const double* c = f - nz;
+                              const double w = weight[static_cast<std::size_t>(l)];
+                              for (std::size_t i = 0; i < nz; ++i) a[i] += (f[i] - c[i]) * w;
+                              for (std::size_t k = 0; k < b_pairs.size(); ++k) {
+                                const auto [i, j] = b_pairs[k];
+                                b[k] += (f[i] * f[j] - c[i] * c[j]) * w;
+                              }
+                            }
+                          });
 }
 
 }  // namespace janssen::mc

@@ -1,5 +1,6 @@
 #include "janssen/mc/jump_series.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -42,6 +43,26 @@ void JumpSeriesOptions::validate() const {
   if (!(bias_tolerance > 0 && bias_tolerance < 1))
     check::fail("janssen::mc::JumpSeriesOptions::validate", "bias_tolerance", bias_tolerance, "a value in (0, 1)");
   check::positive("janssen::mc::JumpSeriesOptions::validate", "max_jump_rate", max_jump_rate);
+  if (!(control_fraction > 0 && control_fraction < 1))
+    check::fail("janssen::mc::JumpSeriesOptions::validate", "control_fraction", control_fraction, "a value in (0, 1)");
+  if (!(level_survival > 0.25 && level_survival < 1))
+    check::fail("janssen::mc::JumpSeriesOptions::validate", "level_survival", level_survival,
+                "a value in (0.25, 1) (finite variance of the randomized truncation)");
+  if (max_level < 1 || max_level > 60)
+    check::fail("janssen::mc::JumpSeriesOptions::validate", "max_level", max_level, "an integer in 1..60");
+}
+
+// Truncated, optionally compensated, exponents for ell = log(1/r), u = r / lambda:
+//   Phi_r(1) = P1 - a log1p(u) + c, Phi_r(2) = P2 - a log1p(2u) + 2c,
+//   D_r = D - a log1p(u^2 / (1 + 2u))  (2 log1p(u) - log1p(2u) = log1p(u^2/(1+2u))).
+void JumpSeriesSolver::exponents(double ell, double& q1, double& q2, double& dd, double& c) const {
+  const double a = params_.shape_rate(), lambda = params_.lambda();
+  const double u = std::exp(-ell) / lambda;
+  c = options_.drift_compensation ? a * u : 0.0;
+  q1 = options_.drift_compensation ? params_.P1() - a * boost::math::log1pmx(u) : params_.P1() - a * std::log1p(u);
+  q2 = options_.drift_compensation ? params_.P2() - a * boost::math::log1pmx(2 * u) : params_.P2() - a * std::log1p(2 * u);
+  dd = params_.D() - a * std::log1p(u * u / (1 + 2 * u));
+  if (dd < 0) dd = 0;
 }
 
 JumpSeriesSolver::JumpSeriesSolver(const NoiseParameters& params, std::vector<double> depths,
@@ -53,21 +74,14 @@ JumpSeriesSolver::JumpSeriesSolver(const NoiseParameters& params, std::vector<do
     p1_ = params_.kappa();
     p2_ = 2 * p1_;
     d_ = 0;
+    drift_c_ = drift_;
+    p1c_ = p1_;
+    p2c_ = p2_;
+    dc_ = 0;
     return;
   }
-  const double a = params_.shape_rate(), lambda = params_.lambda();
+  const double a = params_.shape_rate();
   const double P1 = params_.P1(), P2 = params_.P2(), D = params_.D();
-  // Truncated, optionally compensated, exponents for ell = log(1/r), u = r / lambda:
-  //   Phi_r(1) = P1 - a log1p(u) + c, Phi_r(2) = P2 - a log1p(2u) + 2c,
-  //   D_r = D - a log1p(u^2 / (1 + 2u))  (2 log1p(u) - log1p(2u) = log1p(u^2/(1+2u))).
-  auto exponents = [&](double ell, double& q1, double& q2, double& dd, double& c) {
-    const double u = std::exp(-ell) / lambda;
-    c = options_.drift_compensation ? a * u : 0.0;
-    q1 = options_.drift_compensation ? P1 - a * boost::math::log1pmx(u) : P1 - a * std::log1p(u);
-    q2 = options_.drift_compensation ? P2 - a * boost::math::log1pmx(2 * u) : P2 - a * std::log1p(2 * u);
-    dd = D - a * std::log1p(u * u / (1 + 2 * u));
-    if (dd < 0) dd = 0;
-  };
   auto within = [&](double ell) {
     double q1, q2, dd, c;
     exponents(ell, q1, q2, dd, c);
@@ -95,60 +109,167 @@ JumpSeriesSolver::JumpSeriesSolver(const NoiseParameters& params, std::vector<do
                             " exceeds options.max_jump_rate = " + check::format_value(options_.max_jump_rate) +
                             " (use the grid solver or a looser tolerance)");
   exponents(ell_, p1_, p2_, d_, drift_);
+  ell_c_ = options_.control_fraction * ell_;
+  exponents(ell_c_, p1c_, p2c_, dc_, drift_c_);
 }
 
 double JumpSeriesSolver::simulated_mean(double x) const { return subordinator_mean(p1_, x); }
 double JumpSeriesSolver::simulated_variance(double x) const { return subordinator_variance(p1_, p2_, d_, x); }
+double JumpSeriesSolver::control_mean(double x) const { return subordinator_mean(p1c_, x); }
+double JumpSeriesSolver::control_covariance(double x, double y) const {
+  // S(y) = S(x) exp(-(Gamma(y) - Gamma(x))) + (independent of S(x)) for x <= y.
+  return subordinator_variance(p1c_, p2c_, dc_, std::min(x, y)) * std::exp(-std::abs(y - x) * p1c_);
+}
+double JumpSeriesSolver::level_probability(int k) const { return std::pow(options_.level_survival, k); }
+
+namespace {
+
+// Drift segment of length dx at drift c: S <- S exp(-c dx) + psi(c, dx).
+inline double advance(double S, double dx, double c) {
+  const double cx = c * dx;
+  if (cx < 1e-8) return S * (1 - cx) + dx * (1 - 0.5 * cx);
+  // exp(-cx) - 1 by its Taylor series to (cx)^4 below 1e-3 (error < 1e-17), else expm1.
+  const double em1 = cx < 1e-3 ? -cx * (1 - cx * (0.5 - cx * (1.0 / 6 - cx * (1.0 / 24)))) : std::expm1(-cx);
+  return S * (1 + em1) - em1 / c;
+}
+
+// Compound Poisson jumps in depth order: spacing Exp(1) / rate, mark W ~ U(0, 1),
+// keep = exp(-J), J = exp(-ell W) V / lambda, V = -log U. Made in batches: the uniforms first,
+// then the independent logs and exps (pipelined).
+class JumpStream {
+ public:
+  JumpStream(RandomStream& rng, double rate, double ell, double inv_lambda)
+      : rng_(rng), inv_rate_(1 / rate), ell_(ell), inv_lambda_(inv_lambda) {
+    refill();
+  }
+  double pos() const { return pos_[i_]; }
+  double w() const { return w_[i_]; }
+  double keep() const { return keep_[i_]; }
+  void next() {
+    if (++i_ == kBatch) refill();
+  }
+
+ private:
+  static constexpr int kBatch = 16;
+  void refill() {
+    double u[3 * kBatch];
+    for (int k = 0; k < 3 * kBatch; ++k) u[k] = rng_.uniform();
+    for (int b = 0; b < kBatch; ++b) {
+      last_ -= std::log(u[3 * b]) * inv_rate_;
+      pos_[b] = last_;
+      w_[b] = u[3 * b + 1];
+      keep_[b] = std::exp(std::exp(-ell_ * u[3 * b + 1]) * std::log(u[3 * b + 2]) * inv_lambda_);
+    }
+    i_ = 0;
+  }
+  RandomStream& rng_;
+  double inv_rate_, ell_, inv_lambda_;
+  double last_ = 0;  // depth of the last jump made
+  double pos_[kBatch], w_[kBatch], keep_[kBatch];
+  int i_ = 0;
+};
+
+}  // namespace
 
 void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint64_t path, double* out) const {
   const std::vector<double>& z = depths();
   const double c = drift_;
-  // Drift segment of length dx: S <- S exp(-c dx) + psi(c, dx).
-  auto advance = [c](double S, double dx) {
-    const double cx = c * dx;
-    // exp(-cx) - 1 by its Taylor series to (cx)^4 below 1e-3 (error < 1e-17), else expm1.
-    const double em1 = cx < 1e-3 ? -cx * (1 - cx * (0.5 - cx * (1.0 / 6 - cx * (1.0 / 24)))) : std::expm1(-cx);
-    if (cx < 1e-8) return S * (1 - cx) + dx * (1 - 0.5 * cx);
-    return S * (1 + em1) - em1 / c;
-  };
+  double S = 0, x = 0;
   if (rho_ == 0) {  // deterministic or no jumps kept
-    double S = 0, x = 0;
     for (std::size_t j = 0; j < z.size(); ++j) {
-      S = advance(S, z[j] - x);
+      S = advance(S, z[j] - x, c);
       x = z[j];
       out[j] = S;
     }
     return;
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
-  const double inv_rho = 1 / rho_, inv_lambda = 1 / params_.lambda();
-  // Jumps are made in batches: first the uniforms (spacing, W, V per jump), then the
-  // independent logs and exps (pipelined), then S is advanced through them in depth order.
-  constexpr int kBatch = 16;
-  double u[3 * kBatch], pos[kBatch], keep[kBatch];  // keep = exp(-J)
-  double last = 0;                                   // depth of the last jump made
-  int i = kBatch;
-  auto refill = [&]() {
-    for (int k = 0; k < 3 * kBatch; ++k) u[k] = rng.uniform();
-    for (int b = 0; b < kBatch; ++b) {
-      last -= std::log(u[3 * b]) * inv_rho;  // exponential spacing
-      pos[b] = last;
-      keep[b] = std::exp(std::exp(-ell_ * u[3 * b + 1]) * std::log(u[3 * b + 2]) * inv_lambda);
-    }
-    i = 0;
-  };
-  refill();
-  double S = 0, x = 0;
+  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda());
   for (std::size_t j = 0; j < z.size(); ++j) {
-    while (pos[i] <= z[j]) {
-      S = advance(S, pos[i] - x) * keep[i];
-      x = pos[i];
-      if (++i == kBatch) refill();
+    while (jumps.pos() <= z[j]) {
+      S = advance(S, jumps.pos() - x, c) * jumps.keep();
+      x = jumps.pos();
+      jumps.next();
     }
-    S = advance(S, z[j] - x);
+    S = advance(S, z[j] - x, c);
     x = z[j];
     out[j] = S;
   }
+}
+
+void JumpSeriesSolver::solve_path_control(std::uint64_t seed, std::uint64_t path, double* out, double* control) const {
+  const std::vector<double>& z = depths();
+  const double c = drift_, cc = drift_c_, f = options_.control_fraction;
+  double S = 0, x = 0, Sc = 0, xc = 0;
+  if (rho_ == 0) {
+    PathWorkspace ws;
+    solve_path(ws, seed, path, out);
+    for (std::size_t j = 0; j < z.size(); ++j) control[j] = out[j];
+    return;
+  }
+  RandomStream rng(seed, streams::kJumpSeries, path);
+  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda());
+  for (std::size_t j = 0; j < z.size(); ++j) {
+    while (jumps.pos() <= z[j]) {
+      S = advance(S, jumps.pos() - x, c) * jumps.keep();
+      x = jumps.pos();
+      if (jumps.w() < f) {  // a jump of the control process too
+        Sc = advance(Sc, x - xc, cc) * jumps.keep();
+        xc = x;
+      }
+      jumps.next();
+    }
+    S = advance(S, z[j] - x, c);
+    x = z[j];
+    Sc = advance(Sc, z[j] - xc, cc);
+    xc = z[j];
+    out[j] = S;
+    control[j] = Sc;
+  }
+}
+
+int JumpSeriesSolver::solve_path_levels(std::uint64_t seed, std::uint64_t path, double* rows) const {
+  const std::vector<double>& z = depths();
+  const std::size_t nz = z.size();
+  RandomStream rng(seed, streams::kJumpSeriesLevel, path);
+  // N >= k  <=>  U <= q^k.
+  const double levels = std::floor(std::log(rng.uniform()) / std::log(options_.level_survival));
+  const int N = levels >= options_.max_level ? options_.max_level : static_cast<int>(levels);
+  if (rho_ == 0) {
+    PathWorkspace ws;
+    solve_path(ws, seed, path, rows);
+    for (int k = 1; k <= N; ++k)
+      for (std::size_t j = 0; j < nz; ++j) rows[k * nz + j] = rows[j];
+    return N;
+  }
+  constexpr double kLog2 = 0.69314718055994530942;
+  const double a = params_.shape_rate(), lambda = params_.lambda();
+  const double ell_top = ell_ + N * kLog2;
+  double S[61], x[61], c[61];
+  for (int k = 0; k <= N; ++k) {
+    S[k] = x[k] = 0;
+    c[k] = options_.drift_compensation ? a * std::exp(-(ell_ + k * kLog2)) / lambda : 0.0;
+  }
+  JumpStream jumps(rng, a * ell_top, ell_top, 1 / lambda);
+  for (std::size_t j = 0; j < nz; ++j) {
+    while (jumps.pos() <= z[j]) {
+      // The jump belongs to level k iff ell_top W < ell_k = ell + k log 2.
+      const double t = (ell_top * jumps.w() - ell_) / kLog2;
+      const int k0 = t < 0 ? 0 : static_cast<int>(t) + 1;
+      const double p = jumps.pos();
+      for (int k = k0; k <= N; ++k) {
+        S[k] = advance(S[k], p - x[k], c[k]) * jumps.keep();
+        x[k] = p;
+      }
+      jumps.next();
+    }
+    for (int k = 0; k <= N; ++k) {
+      S[k] = advance(S[k], z[j] - x[k], c[k]);
+      x[k] = z[j];
+      rows[k * nz + j] = S[k];
+    }
+  }
+  return N;
 }
 
 }  // namespace janssen::mc

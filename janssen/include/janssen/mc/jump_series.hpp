@@ -23,6 +23,17 @@ struct JumpSeriesOptions {
   bool drift_compensation = true;
   // Refuse (std::domain_error) a truncation needing more jumps per unit depth. Default 1e8.
   double max_jump_rate = 1e8;
+  // Control variate (solve_path_control): the same path truncated coarser, at
+  // ell_c = control_fraction ell, i.e. the kept jumps with W < control_fraction, drift-compensated
+  // for r_c = exp(-ell_c); its mean and covariances are known exactly. In (0, 1); default 0.5.
+  double control_fraction = 0.5;
+  // Randomized (Rhee-Glynn) truncation (solve_path_levels): level k truncates at
+  // ell_k = ell + k log 2 (r_k = r 2^-k), the top level N has P(N >= k) = q^k (q = level_survival)
+  // for k <= max_level, N <= max_level. Var(S_k - S_{k-1}) ~ 4^-k, so q in (1/4, 1) gives finite
+  // variance; expected extra jump rate a log(2) q / (1 - q). Defaults q = 0.5, max_level = 30
+  // (the estimate is then unbiased for the truncation r 2^-30, relative bias ~ 1e-18 x tolerance).
+  double level_survival = 0.5;
+  int max_level = 30;
   void validate() const;  // std::invalid_argument naming the field
 };
 
@@ -41,11 +52,28 @@ class JumpSeriesSolver : public PathSolver {
   double simulated_mean(double x) const;
   double simulated_variance(double x) const;
 
+  // The path of solve_path (same numbers, bit-identical `out`) and, on the same jumps, the control
+  // process truncated at ell_c = control_fraction ell (`control`, S_c at each depth).
+  void solve_path_control(std::uint64_t seed, std::uint64_t path, double* out, double* control) const;
+  // Exact moments of the control process: E S_c(x) and Cov[S_c(x), S_c(y)] = Var S_c(min) exp(-|y - x| P1_c).
+  double control_mean(double x) const;
+  double control_covariance(double x, double y) const;
+
+  // Randomized truncation: draws the top level N, simulates levels 0..N on one set of jumps
+  // (stream streams::kJumpSeriesLevel) and writes S_k(depths()[j]) to rows[k * depths().size() + j]
+  // (rows holds (max_level + 1) x depths().size() values). Returns N. Unbiased single-term weights:
+  // E f(S_inf) = E[f(S_0) + sum_{k=1}^N (f(S_k) - f(S_{k-1})) / level_probability(k)].
+  int solve_path_levels(std::uint64_t seed, std::uint64_t path, double* rows) const;
+  double level_probability(int k) const;  // P(N >= k) = q^k
+  int max_level() const { return options_.max_level; }
+
  private:
   NoiseParameters params_;
   JumpSeriesOptions options_;
   double ell_ = 0, rho_ = 0, drift_ = 0;
   double p1_ = 0, p2_ = 0, d_ = 0;  // Phi_r(1), Phi_r(2), 2 Phi_r(1) - Phi_r(2)
+  double ell_c_ = 0, drift_c_ = 0, p1c_ = 0, p2c_ = 0, dc_ = 0;  // the control process
+  void exponents(double ell, double& q1, double& q2, double& dd, double& c) const;
 };
 
 // Moments of S(x) for a subordinator with Laplace exponents P1 = Phi(1), P2 = Phi(2),
