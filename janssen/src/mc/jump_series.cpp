@@ -133,9 +133,12 @@ inline double advance(double S, double dx, double c) {
   return S * (1 + em1) - em1 / c;
 }
 
-// Compound Poisson jumps in depth order: spacing Exp(1) / rate, mark W ~ U(0, 1),
-// keep = exp(-J), J = exp(-ell W) V / lambda, V = -log U. Made in batches: the uniforms first,
-// then the independent logs and exps (pipelined).
+// Compound Poisson jumps in depth order: spacing -log(U1) / rate, mark W ~ U(0, 1),
+// keep = exp(-J), J = exp(-ell W) (-log U2) / lambda. Made in batches: the uniforms first, then
+// the independent logs and exps (pipelined). Uniforms are (k + 1/2) 2^-32 from both 32-bit
+// halves of each Philox word (half the Philox calls of 53-bit uniforms; 18 % less CPU per path
+// measured): -log U <= 22.9, so the Exp(1) spacings and sizes lose their tail beyond
+// probability 2^-33 per draw (a change in law of about 2e-8 per path of 100 jumps).
 class JumpStream {
  public:
   JumpStream(RandomStream& rng, double rate, double ell, double inv_lambda)
@@ -153,7 +156,11 @@ class JumpStream {
   static constexpr int kBatch = 16;
   void refill() {
     double u[3 * kBatch];
-    for (int k = 0; k < 3 * kBatch; ++k) u[k] = rng_.uniform();
+    for (int k = 0; k < 3 * kBatch; k += 2) {
+      const std::uint64_t word = rng_.next_u64();
+      u[k] = (static_cast<double>(word >> 32) + 0.5) * 0x1.0p-32;
+      u[k + 1] = (static_cast<double>(word & 0xffffffffu) + 0.5) * 0x1.0p-32;
+    }
     for (int b = 0; b < kBatch; ++b) {
       last_ -= std::log(u[3 * b]) * inv_rate_;
       pos_[b] = last_;
