@@ -2,7 +2,8 @@
 """Plot error against run time from mc_runtime_error_benchmark's CSV (Debian's python3-matplotlib).
 
 Usage: /usr/bin/python3 validation/plot_mc_runtime_error.py [bench/mc_runtime_error.csv] [docs/mc_runtime_error.png]
-One panel per quantity (E S(10), Var S(10), Var M_0.5(5)); per solver a line of the mean standard
+One panel per quantity (E S(10), Var S(10), Var M_0.5(5)); per solver (series-cv: control variate,
+series-rg: randomized truncation) a line of the mean standard
 error and markers of the RMSE measured over the replications, against the process CPU time of a
 run (both threads summed; wall time on an idle 2-core machine is about half of it). A fourth panel
 shows the multilevel cost against its target RMSE with the fitted slope (theory: -2).
@@ -27,9 +28,9 @@ def slope(xs, ys):
 def main():
     src = sys.argv[1] if len(sys.argv) > 1 else "bench/mc_runtime_error.csv"
     dst = sys.argv[2] if len(sys.argv) > 2 else "docs/mc_runtime_error.png"
-    rows = [r for r in csv.DictReader(open(src)) if r["solver"] in ("series", "grid", "mlmc", "cvode")]
+    rows = [r for r in csv.DictReader(open(src)) if r["solver"] in ("series", "series-cv", "series-rg", "grid", "mlmc", "cvode")]
     quantities = ["E S(10)", "Var S(10)", "Var M_0.5(5)"]
-    colors = {"series": "C0", "grid": "C1", "mlmc": "C2", "cvode": "C3"}
+    colors = {"series": "C0", "series-cv": "C4", "series-rg": "C5", "grid": "C1", "mlmc": "C2", "cvode": "C3"}
     fig, axes = plt.subplots(1, 4, figsize=(19, 4.6))
     for ax, q in zip(axes, quantities):
         for solver, color in colors.items():

@@ -396,7 +396,7 @@ TEST_CASE("estimators: the stopping rule reports a reached target or a spent bud
   const auto m = run_monte_carlo(s, q, o);
   CHECK(m.reason == StopReason::target_reached);
   CHECK(m.mean[0].se <= 1e-3);
-  CHECK(m.paths < 200000);
+  CHECK(m.paths < 120000);  // rounds aimed at N (se / target)^2, not doubling
   o.max_paths = 5000;
   const auto b = run_monte_carlo(s, q, o);
   CHECK(b.reason == StopReason::budget_exhausted);

@@ -1,8 +1,10 @@
 // Run time against error of the Monte Carlo solvers at the paper point (e = 1.21: kappa = 0.2970,
 // I = 0.04516) for E S(10), Var S(10) and Var M_0.5(5). Error = RMSE over R independent
 // replications (seeds 1..R) against the closed forms; time = median wall time of a replication
-// (and its process CPU time). Also: CVODE cost per cell next to the exact update's, the 2-thread
-// speed-up, and the wall time for the jump series to reach a relative SE of 1e-3 on Var S(10).
+// (and its process CPU time). Jump series plain, with the control variate (series-cv) and with
+// randomized truncation (series-rg). Also: CVODE cost per cell next to the exact update's, the
+// 2-thread speed-up, and the time for the jump series (plain and control variate, 1 and 2
+// threads) to reach a relative SE of 1e-3 on Var S(10).
 // Usage: mc_runtime_error_benchmark [out.csv]   (default: mc_runtime_error.csv beside the executable)
 #include <sys/resource.h>
 
@@ -130,6 +132,21 @@ int main(int argc, char** argv) {
       o.max_paths = n;
       return mc::run_monte_carlo(series, req, o);
     });
+  // Control variate (coarser truncation at ell / 2 of the same path) and randomized truncation.
+  for (std::uint64_t n : {2000ull, 8000ull, 32000ull, 128000ull, 512000ull})
+    sweep("series-cv", "bias 3e-4", 2, 4, [&](std::uint64_t seed) {
+      mc::RunOptions o = ro;
+      o.seed = seed;
+      o.max_paths = n;
+      return mc::run_control_variate(series, req, o);
+    });
+  for (std::uint64_t n : {2000ull, 8000ull, 32000ull, 128000ull, 512000ull})
+    sweep("series-rg", "base 3e-4", 2, 4, [&](std::uint64_t seed) {
+      mc::RunOptions o = ro;
+      o.seed = seed;
+      o.max_paths = n;
+      return mc::run_randomized_truncation(series, req, o);
+    });
   // Grid with N ~ d^-2 (bias and SE shrink together).
   for (double d : {0.8, 0.4, 0.2, 0.1}) {
     const mc::GridSolver grid(p, obs, mc::GridOptions{d});
@@ -206,24 +223,33 @@ int main(int argc, char** argv) {
     csv << "speedup,series,1,500000," << w[1] << ',' << c[1] << ",,,,,,3\n";
     csv << "speedup,series,2,500000," << w[2] << ',' << c[2] << ",,,,,,3\n";
   }
-  // Jump series to a relative SE of 1e-3 on Var S(10), 2 threads.
+  // Jump series to a relative SE of 1e-3 on Var S(10): truncation bias <= 1/4 of it (2.5e-4),
+  // plain and with the control variate, 1 and 2 threads (the CLI runs of docs/benchmarks.md).
   {
     mc::MomentRequest vreq;
     vreq.depths = {10};
+    vreq.windows = {0.5};
     mc::JumpSeriesOptions vo;
-    vo.bias_tolerance = 3e-4;
+    vo.bias_tolerance = 2.5e-4;
     const mc::JumpSeriesSolver vs(p, vreq.observation_depths(), vo);
-    mc::RunOptions o;
-    o.threads = 2;
-    o.max_paths = 20000000;
-    o.target_se = 1e-3;
-    o.target_relative = true;
-    o.target = mc::TargetQuantity::variance;
-    const Timed t = timed([&] { return mc::run_monte_carlo(vs, vreq, o); });
-    std::printf("series to relative SE 1e-3 on Var S(10): %llu paths, wall %.3f s, CPU %.3f s (%s)\n",
-                static_cast<unsigned long long>(t.r.paths), t.wall, t.cpu, t.r.message.c_str());
-    csv << "target,series rel SE 1e-3,2," << t.r.paths << ',' << t.wall << ',' << t.cpu << ",Var S(10),"
-        << exact[1] << ',' << t.r.variance[0].value << ',' << t.r.variance[0].se << ",,1\n";
+    for (const char* kind : {"plain", "control"})
+      for (int threads : {1, 2}) {
+        mc::RunOptions o;
+        o.threads = threads;
+        o.max_paths = 20000000;
+        o.target_se = 1e-3;
+        o.target_relative = true;
+        o.target = mc::TargetQuantity::variance;
+        const bool cv = std::string(kind) == "control";
+        const Timed t = timed([&] { return cv ? mc::run_control_variate(vs, vreq, o) : mc::run_monte_carlo(vs, vreq, o); });
+        std::printf("series (%s) to relative SE 1e-3 on Var S(10), %d thread(s): %llu paths, wall %.3f s, CPU %.3f s, "
+                    "Var S(10) = %.6g +- %.3g (exact %.6g; %s)\n", kind, threads,
+                    static_cast<unsigned long long>(t.r.paths), t.wall, t.cpu, t.r.variance[0].value,
+                    t.r.variance[0].se, exact[1], t.r.message.c_str());
+        csv << "target,series " << kind << " rel SE 1e-3," << threads << ',' << t.r.paths << ',' << t.wall << ','
+            << t.cpu << ",Var S(10)," << exact[1] << ',' << t.r.variance[0].value << ',' << t.r.variance[0].se
+            << ",,1\n";
+      }
   }
   std::printf("load average at end: %s\nCSV: %s\n", loadavg().c_str(), out.c_str());
   return csv ? 0 : 1;

@@ -90,6 +90,16 @@ void for_paths(std::uint64_t begin, std::uint64_t end, const RunOptions& opt,
   if (error) std::rethrow_exception(error);
 }
 
+// Paths of the next round: the SE falls like N^-1/2, so aim at N (se / target)^2 with a 10 %
+// margin, at least one chunk and at most doubling (no target: double).
+std::uint64_t next_round(std::uint64_t done, double se, const RunOptions& opt) {
+  if (!(opt.target_se > 0) || !std::isfinite(se) || se <= opt.target_se) return done;
+  const double need = static_cast<double>(done) * (se / opt.target_se) * (se / opt.target_se) * 1.1;
+  const double extra = std::ceil(need - static_cast<double>(done));
+  if (extra >= static_cast<double>(done)) return done;
+  return std::max<std::uint64_t>(opt.chunk_paths, static_cast<std::uint64_t>(extra));
+}
+
 struct Stat {
   double theta;
   std::vector<double> influence;
@@ -310,7 +320,7 @@ MonteCarloResult run_rounds(const PathSolver& solver, const MomentRequest& req, 
       }
     }
     if (done >= opt.max_paths) break;
-    round = done;  // double the number of paths
+    round = next_round(done, se, opt);
   }
   MonteCarloResult r = summarize(s, ix, req, richardson);
   r.solver = solver.name() + (richardson ? "+richardson" : "");
@@ -837,7 +847,7 @@ MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest&
       }
     }
     if (done >= opt.max_paths) break;
-    round = done;
+    round = next_round(done, se, opt);
   }
   MonteCarloResult r = results();
   r.reason = reason;
