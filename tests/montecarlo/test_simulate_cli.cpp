@@ -75,3 +75,30 @@ TEST_CASE("simulate: --json writes depths, each quantity with _se and _closed_fo
   CHECK(run({"simulate", "--kappa", "0.297", "--intensity", "0.04516", "--depths", "1", "--paths", "10",
              "--target-se", "0.1"}) == 2);
 }
+
+TEST_CASE("simulate: --estimator control and randomized agree with the closed forms and need the series solver",
+          "[montecarlo]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(JANSSEN_BINARY_DIR) / "tests" / "simulate_cli";
+  fs::create_directories(dir);
+  for (const std::string kind : {"control", "randomized"}) {
+    const fs::path json = dir / ("est_" + kind + ".json");
+    fs::remove(json);
+    REQUIRE(run({"simulate", "--kappa", "0.297", "--intensity", "0.04516", "--depths", "2,10", "--paths", "20000",
+                 "--solver", "series", "--estimator", kind, "--seed", "4", "--threads", "2", "--json",
+                 json.string()}) == 0);
+    std::ifstream f(json);
+    const nlohmann::json j = nlohmann::json::parse(f);
+    CHECK(j["solver"] == "series+" + kind);
+    CHECK(j["paths"] == 20000);
+    for (const char* q : {"mean", "var", "ma_mean", "ma_var"})
+      for (std::size_t i = 0; i < 2; ++i) {
+        const double v = j[q][i], se = j[std::string(q) + "_se"][i], cf = j[std::string(q) + "_closed_form"][i];
+        INFO(kind << " " << q << " at " << j["depths"][i] << ": " << v << " +- " << se << " vs " << cf);
+        CHECK(se > 0);
+        CHECK(std::abs(v - cf) < 5 * se);  // two-sided false-alarm 5.7e-7 per value
+      }
+  }
+  CHECK(run({"simulate", "--kappa", "0.297", "--intensity", "0.04516", "--depths", "1", "--paths", "100",
+             "--solver", "grid", "--estimator", "control"}) == 1);
+}

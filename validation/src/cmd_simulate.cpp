@@ -156,12 +156,13 @@ void write_h5(const std::filesystem::path& path, bool force, const SimulateArgs&
 
 // Default series truncation: relative bias <= 1/4 of the relative SE asked for, so the bias
 // adds at most 3% to the RMSE (sqrt(1 + 1/16)). With --paths N the relative SE of a variance is
-// about sqrt(2 / N) (normal kurtosis); with --target-se E it is E over the closed form of the
-// target quantity (smallest over the depths). Clamped to [1e-6, 1e-2].
+// about sqrt(2 / N) (normal kurtosis; / 10 for the control variate); with --target-se E it is E
+// over the closed form of the target quantity (smallest over the depths). Clamped to [1e-6, 1e-2].
 double series_bias_tolerance(const SimulateArgs& a, const NoiseParameters& p) {
   double rel = 0;
   if (a.paths > 0) {
     rel = std::sqrt(2.0 / static_cast<double>(a.paths));
+    if (a.estimator == "control") rel /= 10;  // its SE is 3-6x smaller at the paper point
   } else {
     rel = INFINITY;
     for (double x : a.depths) {
@@ -182,6 +183,9 @@ void run_simulate(const SimulateArgs& a) {
   if ((a.paths > 0) == (a.target_se > 0))
     throw std::invalid_argument("give exactly one of --paths N (N >= 2) and --target-se E (E > 0)");
   if (a.threads < 1) throw std::invalid_argument("--threads: value " + std::to_string(a.threads) + " is invalid: expected >= 1");
+  if (a.estimator != "plain" && a.solver != "series")
+    throw std::invalid_argument("--estimator: value " + a.estimator + " is invalid with --solver " + a.solver +
+                                ": expected plain (control and randomized need --solver series)");
   const std::string ext = a.out.empty() ? "" : std::filesystem::path(a.out).extension().string();
   if (!a.out.empty() && ext != ".csv" && ext != ".h5")
     throw std::invalid_argument("--out: file " + a.out + " has extension '" + ext + "': expected .csv or .h5");
