@@ -716,11 +716,12 @@ MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest&
 
   // Forms in a fixed order from the current means: mean[j], var[j], window mean/var [w][j], cov.
   auto cov_form = [&](const Accumulator& acc, std::size_t i, std::size_t j) {
+    // Cov = K_ij + mean(b_ij) - mean(a_i) mean(a_j) (+ cov(a_i, a_j) / N, added by the caller).
     const std::size_t bi = lay.b_of(i, j);
-    const double Ei = mu[i] + acc.mean[i], Ej = mu[j] + acc.mean[j];
+    const double Ai = acc.mean[i], Aj = acc.mean[j];
     Form f;
-    f.value = M[bi - lay.n] + acc.mean[bi] - Ei * Ej;
-    f.grad = {{bi, 1.0}, {i, -Ej}, {j, -Ei}};
+    f.value = M[bi - lay.n] + acc.mean[bi] - Ai * Aj;
+    f.grad = {{bi, 1.0}, {i, -Aj}, {j, -Ai}};
     return f;
   };
   auto forms = [&](const Accumulator& acc) {
@@ -871,9 +872,7 @@ MonteCarloResult run_control_variate(const JumpSeriesSolver& solver, const Momen
   const std::vector<double>& obs = solver.depths();
   std::vector<double> mu(obs.size());
   for (std::size_t i = 0; i < obs.size(); ++i) mu[i] = solver.control_mean(obs[i]);
-  auto second = [&](std::size_t i, std::size_t j) {
-    return solver.control_covariance(obs[i], obs[j]) + mu[i] * mu[j];
-  };
+  auto second = [&](std::size_t i, std::size_t j) { return solver.control_covariance(obs[i], obs[j]); };
   return run_second_order(solver, request, options, "janssen::mc::run_control_variate", "series+control", mu, second,
                           [&](std::uint64_t p, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
                               std::vector<double>& a, std::vector<double>& b) {
@@ -881,7 +880,11 @@ MonteCarloResult run_control_variate(const JumpSeriesSolver& solver, const Momen
                             S.resize(obs.size());
                             Sc.resize(obs.size());
                             solver.solve_path_control(options.seed, p, S.data(), Sc.data());
-                            for (std::size_t i = 0; i < obs.size(); ++i) a[i] = S[i] - Sc[i];
+                            for (std::size_t i = 0; i < obs.size(); ++i) {
+                              a[i] = S[i] - Sc[i];
+                              S[i] -= mu[i];  // centred on the control's mean
+                              Sc[i] -= mu[i];
+                            }
                             for (std::size_t k = 0; k < b_pairs.size(); ++k) {
                               const auto [i, j] = b_pairs[k];
                               b[k] = S[i] * S[j] - Sc[i] * Sc[j];
@@ -893,16 +896,21 @@ MonteCarloResult run_randomized_truncation(const JumpSeriesSolver& solver, const
                                            const RunOptions& options) {
   const std::vector<double>& obs = solver.depths();
   const std::size_t nz = obs.size();
-  const std::vector<double> zero(nz, 0.0);
+  // Centring shift c_i (any constants; here the truncated process's exact mean): a_i estimates
+  // E S(x_i) - c_i, b_ij E (S_i - c_i)(S_j - c_j), so no digits are lost to E S^2 - (E S)^2.
+  std::vector<double> c(nz);
+  for (std::size_t i = 0; i < nz; ++i) c[i] = solver.simulated_mean(obs[i]);
   std::vector<double> weight(static_cast<std::size_t>(solver.max_level()) + 1);
   for (int k = 0; k <= solver.max_level(); ++k) weight[static_cast<std::size_t>(k)] = 1 / solver.level_probability(k);
   return run_second_order(solver, request, options, "janssen::mc::run_randomized_truncation", "series+randomized",
-                          zero, [](std::size_t, std::size_t) { return 0.0; },
+                          c, [](std::size_t, std::size_t) { return 0.0; },
                           [&](std::uint64_t p, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
                               std::vector<double>& a, std::vector<double>& b) {
                             thread_local std::vector<double> rows;
                             rows.resize((weight.size()) * nz);
                             const int N = solver.solve_path_levels(options.seed, p, rows.data());
+                            for (int l = 0; l <= N; ++l)
+                              for (std::size_t i = 0; i < nz; ++i) rows[static_cast<std::size_t>(l) * nz + i] -= c[i];
                             for (std::size_t i = 0; i < nz; ++i) a[i] = rows[i];
                             for (std::size_t k = 0; k < b_pairs.size(); ++k)
                               b[k] = rows[b_pairs[k].first] * rows[b_pairs[k].second];

@@ -96,24 +96,26 @@ MonteCarloResult run_richardson(const GridSolver& grid, const MomentRequest& req
                                 const RunOptions& options);
 
 // Streaming second-order estimators of the jump series: per path, a_i estimates E S(x_i) - mu_i
-// and b_ij estimates E S(x_i) S(x_j) - M_ij without bias (mu, M known offsets); only running
-// means and co-moments are kept (Welford within a chunk of paths, Chan's merge of chunks in
-// path order: bit-identical for any thread count, memory independent of the number of paths).
+// and b_ij estimates E (S_i - mu_i)(S_j - mu_j) - K_ij without bias (mu, K known constants); only
+// running means and co-moments are kept (Welford within a chunk of paths, Chan's merge of chunks
+// in path order: bit-identical for any thread count, memory independent of the number of paths).
 //   E S(x_i) = mu_i + mean(a_i);
-//   Cov[S(x_i), S(x_j)] = M_ij + mean(b_ij) - E S(x_i) E S(x_j) + cov(a_i, a_j) / N  (unbiased);
-// windows from these (M_h linear in S). SEs by the delta method (influence b_ij - E_j a_i - E_i a_j);
+//   Cov[S(x_i), S(x_j)] = K_ij + mean(b_ij) - mean(a_i) mean(a_j) + cov(a_i, a_j) / N  (unbiased);
+// windows from these (M_h linear in S). SEs by the delta method (influence b_ij - A_j a_i - A_i a_j);
 // skewness is not computed (0). Available: means, variances, covariances, window moments; not
 // raw moments or quantiles (std::invalid_argument). Stopping rule as run_monte_carlo.
 //
-// Control variate: a_i = S(x_i) - S_c(x_i), b_ij = S_i S_j - S_c,i S_c,j with S_c the coarser
-// truncation of the same path (JumpSeriesSolver::solve_path_control) and mu, M its exact moments.
+// Control variate: a_i = S(x_i) - S_c(x_i), b_ij = (S_i - mu_i)(S_j - mu_j) - (S_c,i - mu_i)(S_c,j - mu_j)
+// with S_c the coarser truncation of the same path (JumpSeriesSolver::solve_path_control), mu its
+// exact mean and K its exact covariance.
 // Same expectation as plain Monte Carlo of the truncated process (bias as `bias_tolerance`);
 // the variance is that of the difference. Note: the offsets come from the closed-form moments of
 // the control process, so this is not an independent check of those formulas.
 MonteCarloResult run_control_variate(const JumpSeriesSolver& solver, const MomentRequest& request,
                                      const RunOptions& options);
-// Randomized (Rhee-Glynn) truncation: a_i = S_0 + sum_{k=1}^N (S_k - S_{k-1}) / P(N >= k) at x_i
-// (b_ij alike with products), levels from JumpSeriesSolver::solve_path_levels; mu = M = 0.
+// Randomized (Rhee-Glynn) truncation: with T_k = S_k - mu (mu = the level-0 process's exact mean,
+// only a centring shift), a_i = T_0 + sum_{k=1}^N (T_k - T_{k-1}) / P(N >= k) at x_i (b_ij alike with
+// products T_i T_j), levels from JumpSeriesSolver::solve_path_levels; K = 0.
 // Unbiased for the untruncated process (up to the level cap, see JumpSeriesOptions::max_level).
 MonteCarloResult run_randomized_truncation(const JumpSeriesSolver& solver, const MomentRequest& request,
                                            const RunOptions& options);
