@@ -68,6 +68,7 @@ TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for 
   JumpSeriesSolver series(p, obs);
   CHECK(identical(run_monte_carlo(series, req, one), run_monte_carlo(series, req, two)));
   // Streaming estimators: chunk accumulators merged in path order.
+  CHECK(identical(run_monte_carlo_streaming(series, req, one), run_monte_carlo_streaming(series, req, two)));
   CHECK(identical(run_control_variate(series, req, one), run_control_variate(series, req, two)));
   CHECK(identical(run_randomized_truncation(series, req, one), run_randomized_truncation(series, req, two)));
   GridSolver grid(p, obs, GridOptions{0.25});

@@ -102,6 +102,31 @@ TEST_CASE("series: mean, variance, covariance and window moments match the 40-di
   }
 }
 
+TEST_CASE("estimators: streaming plain Monte Carlo gives the stored-sample estimates and SEs to 1e-10",
+          "[janssen][montecarlo]") {
+  const Row& r = kRows[2];
+  const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
+  const MomentRequest q = request_for(r);
+  const JumpSeriesSolver s(p, q.observation_depths());
+  RunOptions o;
+  o.max_paths = 30000;
+  o.threads = 2;
+  const MonteCarloResult a = run_monte_carlo(s, q, o), b = run_monte_carlo_streaming(s, q, o);
+  REQUIRE(a.paths == b.paths);
+  auto close = [](const Estimate& x, const Estimate& y) {
+    INFO(x.value << " +- " << x.se << " against " << y.value << " +- " << y.se);
+    CHECK(std::abs(x.value - y.value) <= 1e-10 * std::abs(x.value));
+    CHECK(std::abs(x.se - y.se) <= 1e-6 * x.se);  // delta-method SE: same influence, 1/N vs 1/(N-1) terms
+  };
+  for (std::size_t j = 0; j < 2; ++j) {
+    close(a.mean[j], b.mean[j]);
+    close(a.variance[j], b.variance[j]);
+    close(a.window_mean[0][j], b.window_mean[0][j]);
+    close(a.window_variance[0][j], b.window_variance[0][j]);
+  }
+  close(a.covariance[0][1], b.covariance[0][1]);
+}
+
 TEST_CASE("series: the control-variate path is the plain path, and its control has the coarser truncation's moments",
           "[janssen][montecarlo][statistical]") {
   const Row& r = kRows[2];

@@ -215,10 +215,10 @@ void run_simulate(const SimulateArgs& a) {
     else if (a.estimator == "randomized")
       r = mc::run_randomized_truncation(series, req, ro);
     else
-      r = mc::run_monte_carlo(series, req, ro);
+      r = mc::run_monte_carlo_streaming(series, req, ro);
   } else if (a.solver == "grid") {
     mc::GridSolver g(p, obs, mc::GridOptions{a.cell > 0 ? a.cell : 0.05});
-    r = a.richardson ? mc::run_richardson(g, req, ro) : mc::run_monte_carlo(g, req, ro);
+    r = a.richardson ? mc::run_richardson(g, req, ro) : mc::run_monte_carlo_streaming(g, req, ro);
   } else if (a.solver == "mlmc") {
     mc::MlmcOptions mo;
     mo.coarse_cell = a.cell > 0 ? a.cell : 0.5;
@@ -228,7 +228,7 @@ void run_simulate(const SimulateArgs& a) {
   } else {
     mc::CvodeOptions co;
     co.cell = a.cell > 0 ? a.cell : 0.05;
-    r = mc::run_monte_carlo(mc::CvodeSolver(p, obs, co), req, ro);
+    r = mc::run_monte_carlo_streaming(mc::CvodeSolver(p, obs, co), req, ro);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::vector<Column> cols = columns(r, p, a.h);

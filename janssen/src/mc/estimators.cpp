@@ -684,8 +684,8 @@ struct SecondOrderLayout {
   std::size_t dim() const { return n + b_pairs.size(); }
 };
 
-// fill(path, pairs, a, b): a[i] for every observation depth, b[k] for pairs[k] = (i, j).
-using SecondOrderFill = std::function<void(std::uint64_t, const std::vector<std::pair<std::size_t, std::size_t>>&,
+// fill(path, thread, pairs, a, b): a[i] for every observation depth, b[k] for pairs[k] = (i, j).
+using SecondOrderFill = std::function<void(std::uint64_t, int, const std::vector<std::pair<std::size_t, std::size_t>>&,
                                            std::vector<double>&, std::vector<double>&)>;
 
 MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest& req, const RunOptions& opt,
@@ -822,11 +822,11 @@ MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest&
     const std::uint64_t n_chunks = (end - done + chunk - 1) / chunk;
     std::vector<Accumulator> parts(static_cast<std::size_t>(n_chunks), Accumulator(lay.dim(), pairs.size()));
     const std::uint64_t begin = done;
-    for_paths(begin, end, opt, [&](std::uint64_t cb, std::uint64_t ce, int) {
+    for_paths(begin, end, opt, [&](std::uint64_t cb, std::uint64_t ce, int thread) {
       Accumulator& acc = parts[static_cast<std::size_t>((cb - begin) / chunk)];
       std::vector<double> a(lay.n), b(lay.b_pairs.size()), v(lay.dim()), delta(lay.dim());
       for (std::uint64_t p = cb; p < ce; ++p) {
-        fill(p, lay.b_pairs, a, b);
+        fill(p, thread, lay.b_pairs, a, b);
         for (std::size_t i = 0; i < lay.n; ++i) v[i] = a[i];
         for (std::size_t k = 0; k < b.size(); ++k) v[lay.n + k] = b[k];
         acc.add(v, pairs, delta);
@@ -867,6 +867,28 @@ MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest&
 
 }  // namespace
 
+MonteCarloResult run_monte_carlo_streaming(const PathSolver& solver, const MomentRequest& request,
+                                           const RunOptions& options) {
+  const std::vector<double>& obs = solver.depths();
+  const std::size_t nz = obs.size();
+  // Centring shift: path 0's values (estimates are shift-invariant; the shift only saves digits).
+  std::vector<double> c(nz);
+  {
+    const auto ws = solver.make_workspace();
+    solver.solve_path(*ws, options.seed, 0, c.data());
+  }
+  std::vector<std::unique_ptr<PathWorkspace>> ws(static_cast<std::size_t>(std::max(1, options.threads)));
+  for (auto& w : ws) w = solver.make_workspace();
+  return run_second_order(solver, request, options, "janssen::mc::run_monte_carlo_streaming", solver.name(), c,
+                          [](std::size_t, std::size_t) { return 0.0; },
+                          [&](std::uint64_t p, int thread, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
+                              std::vector<double>& a, std::vector<double>& b) {
+                            solver.solve_path(*ws[static_cast<std::size_t>(thread)], options.seed, p, a.data());
+                            for (std::size_t i = 0; i < nz; ++i) a[i] -= c[i];
+                            for (std::size_t k = 0; k < b_pairs.size(); ++k) b[k] = a[b_pairs[k].first] * a[b_pairs[k].second];
+                          });
+}
+
 MonteCarloResult run_control_variate(const JumpSeriesSolver& solver, const MomentRequest& request,
                                      const RunOptions& options) {
   const std::vector<double>& obs = solver.depths();
@@ -874,7 +896,7 @@ MonteCarloResult run_control_variate(const JumpSeriesSolver& solver, const Momen
   for (std::size_t i = 0; i < obs.size(); ++i) mu[i] = solver.control_mean(obs[i]);
   auto second = [&](std::size_t i, std::size_t j) { return solver.control_covariance(obs[i], obs[j]); };
   return run_second_order(solver, request, options, "janssen::mc::run_control_variate", "series+control", mu, second,
-                          [&](std::uint64_t p, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
+                          [&](std::uint64_t p, int, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
                               std::vector<double>& a, std::vector<double>& b) {
                             thread_local std::vector<double> S, Sc;
                             S.resize(obs.size());
@@ -904,7 +926,7 @@ MonteCarloResult run_randomized_truncation(const JumpSeriesSolver& solver, const
   for (int k = 0; k <= solver.max_level(); ++k) weight[static_cast<std::size_t>(k)] = 1 / solver.level_probability(k);
   return run_second_order(solver, request, options, "janssen::mc::run_randomized_truncation", "series+randomized",
                           c, [](std::size_t, std::size_t) { return 0.0; },
-                          [&](std::uint64_t p, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
+                          [&](std::uint64_t p, int, const std::vector<std::pair<std::size_t, std::size_t>>& b_pairs,
                               std::vector<double>& a, std::vector<double>& b) {
                             thread_local std::vector<double> rows;
                             rows.resize((weight.size()) * nz);

@@ -105,6 +105,11 @@ MonteCarloResult run_richardson(const GridSolver& grid, const MomentRequest& req
 // skewness is not computed (0). Available: means, variances, covariances, window moments; not
 // raw moments or quantiles (std::invalid_argument). Stopping rule as run_monte_carlo.
 //
+// Plain Monte Carlo without stored samples: a_i = S(x_i) - c_i, b_ij = a_i a_j, mu = c, K = 0
+// (c = path 0's values, a centring shift). Same estimates as run_monte_carlo up to rounding
+// (mean; unbiased sample variance and covariance); no skewness, raw moments or quantiles.
+MonteCarloResult run_monte_carlo_streaming(const PathSolver& solver, const MomentRequest& request,
+                                           const RunOptions& options);
 // Control variate: a_i = S(x_i) - S_c(x_i), b_ij = (S_i - mu_i)(S_j - mu_j) - (S_c,i - mu_i)(S_c,j - mu_j)
 // with S_c the coarser truncation of the same path (JumpSeriesSolver::solve_path_control), mu its
 // exact mean and K its exact covariance.
