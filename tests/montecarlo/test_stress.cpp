@@ -88,3 +88,33 @@ TEST_CASE("stress: an unreachable series tolerance or jump rate is an error, not
   o.bias_tolerance = 1e-6;  // needs ~5e7 * 7 jumps per unit depth
   CHECK_THROWS_AS(JumpSeriesSolver(p, {1.0}, o), std::domain_error);
 }
+
+TEST_CASE("stress: control and randomized-truncation series paths stay finite and in [0, x] for lambda 1e-3 to 1e7",
+          "[janssen][montecarlo]") {
+  for (double lambda : {1e-3, 1.0, 1e4, 1e7}) {
+    for (double kappa : {0.05, 5.0}) {
+      const auto p = NoiseParameters::from_kappa_lambda(kappa, lambda);
+      JumpSeriesOptions o;
+      o.bias_tolerance = 0.5;
+      o.max_level = lambda > 1e3 ? 3 : 30;  // dense jumps: keep the top levels affordable
+      const JumpSeriesSolver s(p, {1e-3, 0.05, lambda > 1e3 ? 0.1 : 20.0}, o);
+      const std::size_t n = s.depths().size();
+      std::vector<double> out(n), control(n), rows((static_cast<std::size_t>(s.max_level()) + 1) * n);
+      for (std::uint64_t i = 0; i < 3; ++i) {
+        s.solve_path_control(17, i, out.data(), control.data());
+        const int N = s.solve_path_levels(17, i, rows.data());
+        REQUIRE(N >= 0);
+        REQUIRE(N <= s.max_level());
+        for (std::size_t j = 0; j < n; ++j) {
+          const double x = s.depths()[j] * (1 + 1e-12);
+          INFO("lambda " << lambda << " kappa " << kappa << " path " << i << " depth " << s.depths()[j]);
+          REQUIRE((std::isfinite(control[j]) && control[j] >= 0 && control[j] <= x));
+          for (int k = 0; k <= N; ++k) {
+            const double v = rows[static_cast<std::size_t>(k) * n + j];
+            REQUIRE((std::isfinite(v) && v >= 0 && v <= x));
+          }
+        }
+      }
+    }
+  }
+}
