@@ -2,8 +2,8 @@
 //
 // Points: the paper's four (Tables 2 and 3; MATH.md "Tables 2 and 3"), lambda = 1e4 (nearly
 // deterministic), lambda = 0.01 (very noisy), kappa = 2 with lambda = 0.5. Depths 0.1 to 20,
-// windows h = 0.2, 0.5, 0.8. For each solver (jump series; grid with Richardson extrapolation;
-// multilevel grid; CVODE) every quantity gets z = (MC - closed form) / SE. The grid scheme's
+// windows h = 0.2, 0.5, 0.8. For each solver (jump series: plain, randomized truncation, control
+// variate; grid with Richardson extrapolation; multilevel grid; CVODE) every quantity gets z = (MC - closed form) / SE. The grid scheme's
 // first-order mean bias is checked separately with plain cells of size d = 1 against its exact
 // expectation beta(d) E S and its first-order coefficient -a[(lambda + 1/2) log1p(1/lambda) - 1].
 // All |z| share one threshold k = Phi^{-1}(1 - alpha / (2 M)) for M checks (Bonferroni), so the
@@ -162,6 +162,19 @@ int main(int argc, char** argv) {
       add_result(checks, pt, mc::run_monte_carlo(series, req, ro));
       notes.push_back(fmt::format("{}: series bias tolerance {:.2g}, {:.4g} jumps per unit depth", pt.name,
                                   so.bias_tolerance, series.jump_rate()));
+
+      // Streaming series estimators (no raw moments; skewness not computed, so points with
+      // lambda < 0.1, whose rare-jump estimates the skewness rule screens, are left out):
+      // randomized truncation (unbiased), and the control variate with a bias tolerance 10x
+      // tighter (its SE is 3-6x smaller).
+      if (pt.p.lambda() >= 0.1) {
+        mc::MomentRequest sreq = req;
+        sreq.max_raw_moment = 0;
+        add_result(checks, pt, mc::run_randomized_truncation(series, sreq, ro));
+        mc::JumpSeriesOptions co = so;
+        co.bias_tolerance = 0.1 * so.bias_tolerance;
+        add_result(checks, pt, mc::run_control_variate(mc::JumpSeriesSolver(pt.p, obs, co), sreq, ro));
+      }
 
       // Grid with Richardson extrapolation: cells 0.1 and 0.05, graded near the surface
       // (cell ~ 0.05 x below x = 2) so that x = 0.1 and h = 0.2 span many cells.
