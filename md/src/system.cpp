@@ -255,7 +255,7 @@ struct System::Impl {
       const std::size_t slot = q * nw + w;
       ContactGeometry g;
       if constexpr (S::is_ellipse)
-        g = ellipse_wall_contact(p.x[q], p.y[q], shape_m[q], walls[w]);
+        g = ellipse_wall_contact(p.x[q], p.y[q], shape_m[q], walls[w], p.a[q]);
       else
         g = disk_wall_contact(p.x[q], p.y[q], p.a[q], walls[w]);
       if (!g.touching) {

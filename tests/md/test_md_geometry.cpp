@@ -239,3 +239,77 @@ TEST_CASE("md geometry: ellipse-wall overlap from the support function matches t
     }
   }
 }
+
+TEST_CASE("md geometry: the shape-matrix sine and cosine are within 2 ulp of 1 of std::sin and std::cos", "[md]") {
+  md_test::Uniform u(20261216u, 0x4D440013u);
+  const double tol = 2 * 2.220446049250313e-16;  // 2 ulp of 1, absolute
+  double worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    // |x| up to 1e6 (the polynomial path) and beyond (std::sin/std::cos), plus multiples of pi/4
+    const double scale = (k % 4 == 0) ? 1.0 : (k % 4 == 1) ? 100.0 : (k % 4 == 2) ? 1e6 : 1e7;
+    const double x = (k % 97 == 0) ? (k / 97 - 1000) * M_PI / 4 : scale * u.in(-1.0, 1.0);
+    double s, c;
+    detail::sin_cos(x, s, c);
+    worst = std::max({worst, std::fabs(s - std::sin(x)), std::fabs(c - std::cos(x))});
+  }
+  CHECK(worst <= tol);
+  // and the shape matrix equals R diag(a^2, b^2) R^T formed with std::cos/std::sin to 4 ulp of a^2
+  const auto [a, b] = semi_axes_for_aspect(4.0);
+  for (int k = 0; k < 1000; ++k) {
+    const double t = u.in(-50.0, 50.0), c = std::cos(t), s = std::sin(t);
+    const ShapeMatrix A = shape_matrix(a, b, t);
+    const double e = 4 * 2.220446049250313e-16 * a * a;
+    CHECK(std::fabs(A.xx - (a * a * c * c + b * b * s * s)) <= e);
+    CHECK(std::fabs(A.xy - (a * a - b * b) * c * s) <= e);
+    CHECK(std::fabs(A.yy - (a * a * s * s + b * b * c * c)) <= e);
+  }
+}
+
+TEST_CASE("md geometry: the division-free separation test is f(lambda) >= 1 and never rejects an overlapping pair",
+          "[md]") {
+  md_test::Uniform u(20261217u, 0x4D440014u);
+  int rejected = 0, compared = 0;
+  for (double e : aspects) {
+    const auto [a, b] = semi_axes_for_aspect(e);
+    for (int trial = 0; trial < 200; ++trial) {
+      const ShapeMatrix A = shape_matrix(a, b, u.in(0, M_PI)), B = shape_matrix(a, b, u.in(0, M_PI));
+      const double dir = u.in(0, 2 * M_PI), d = u.in(0.5 * b, 2 * a);
+      const double rx = d * std::cos(dir), ry = d * std::sin(dir);
+      const PerramWertheim full = perram_wertheim(rx, ry, A, B, 0.5, 60, 1e-13);
+      for (int k = 1; k < 50; ++k) {
+        const double l = k / 50.0;
+        double ux, uy;
+        const double f = pw_f(rx, ry, A, B, l, ux, uy);
+        const bool sep = pw_separated(pw_matrix(rx, ry, A, B, l), l);
+        if (std::fabs(f - 1.0) > 1e-12) {  // away from touching the two forms agree exactly
+          CHECK(sep == (f >= 1.0));
+          ++compared;
+        }
+        if (full.F < 1.0 - 1e-12) CHECK_FALSE(sep);  // overlapping: f(l) <= F < 1 for every l
+        rejected += sep;
+      }
+    }
+  }
+  CHECK(compared > 50000);
+  CHECK(rejected > 1000);  // the sample holds separated pairs too
+}
+
+TEST_CASE("md geometry: the ellipse-wall bound on the reach leaves every contact unchanged", "[md]") {
+  md_test::Uniform u(20261218u, 0x4D440015u);
+  for (double e : aspects) {
+    const auto [a, b] = semi_axes_for_aspect(e);
+    for (int trial = 0; trial < 500; ++trial) {
+      const ShapeMatrix A = shape_matrix(a, b, u.in(0, M_PI));
+      const double wa = u.in(0, 2 * M_PI);
+      const Wall w{std::cos(wa), std::sin(wa), 0.0};
+      const double x = u.in(-2 * a, 2 * a), y = u.in(-2 * a, 2 * a);
+      const ContactGeometry g0 = ellipse_wall_contact(x, y, A, w), g1 = ellipse_wall_contact(x, y, A, w, a);
+      REQUIRE(g0.touching == g1.touching);
+      if (g0.touching) {
+        CHECK(g0.overlap == g1.overlap);
+        CHECK(g0.cx == g1.cx);
+        CHECK(g0.cy == g1.cy);
+      }
+    }
+  }
+}

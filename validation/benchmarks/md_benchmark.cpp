@@ -4,6 +4,8 @@
 // aspect ratio, else 0.40 m), settles it (not timed: 1 s at dt = 5e-5, then dt = 1e-5 until the
 // kinetic energy per particle is below 1e-9 J or 5e4 steps), then times S steps at dt = 1e-5.
 // The last line is `particle_steps_per_second: <value>`.
+// --bed FILE: load the settled bed from FILE if it exists (no settling), else settle and save it
+// there; so two builds can be timed on the same bed (raw binary State, this program's own format).
 #include <CLI/CLI.hpp>
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
@@ -13,7 +15,10 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <fstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "janssen/md/random_streams.hpp"
 #include "janssen/md/system.hpp"
@@ -38,6 +43,53 @@ double table1_width(double e) {
   return 0.40;
 }
 
+// Raw little-endian dump of a State: the same program on the same machine reads it back.
+constexpr std::uint64_t bed_magic = 0x4A4D444245443031ull;  // "JMDBED01"
+
+template <class T>
+void put(std::ofstream& f, const T& v) { f.write(reinterpret_cast<const char*>(&v), sizeof v); }
+template <class T>
+void get(std::ifstream& f, T& v) { f.read(reinterpret_cast<char*>(&v), sizeof v); }
+
+std::vector<std::vector<double>*> arrays(md::Particles& p) {
+  return {&p.x, &p.y, &p.angle, &p.vx, &p.vy, &p.omega, &p.a, &p.b, &p.mass, &p.inertia, &p.fx, &p.fy, &p.torque};
+}
+
+void save_bed(const std::string& path, md::State s) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  put(f, bed_magic);
+  put(f, s.shape);
+  put(f, s.time);
+  put(f, s.steps);
+  const std::uint64_t n = s.particles.size(), nc = s.contacts.size();
+  put(f, n);
+  for (auto* v : arrays(s.particles)) f.write(reinterpret_cast<const char*>(v->data()), std::streamsize(8 * n));
+  put(f, nc);
+  for (const auto& c : s.contacts) put(f, c);
+  if (!f) throw std::runtime_error("cannot write bed file " + path);
+}
+
+bool load_bed(const std::string& path, md::State& s) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::uint64_t magic = 0, n = 0, nc = 0;
+  get(f, magic);
+  if (magic != bed_magic) throw std::runtime_error("bed file " + path + ": not a md_benchmark bed");
+  get(f, s.shape);
+  get(f, s.time);
+  get(f, s.steps);
+  get(f, n);
+  for (auto* v : arrays(s.particles)) {
+    v->resize(n);
+    f.read(reinterpret_cast<char*>(v->data()), std::streamsize(8 * n));
+  }
+  get(f, nc);
+  s.contacts.resize(nc);
+  for (auto& c : s.contacts) get(f, c);
+  if (!f) throw std::runtime_error("bed file " + path + ": truncated");
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,6 +106,8 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "timed steps at dt = 1e-5 s")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   app.add_option("--seed", seed, "seed of the bed's Philox streams");
+  std::string bed;
+  app.add_option("--bed", bed, "settled-bed file: loaded if it exists (no settling), else written after settling");
   CLI11_PARSE(app, argc, argv);
   try {
     const md::ShapeKind kind = shape == "disk" ? md::ShapeKind::disk : md::ShapeKind::ellipse;
@@ -64,39 +118,50 @@ int main(int argc, char** argv) {
 
     md::Options o;
     o.threads = threads;
-    o.time_step = 5e-5;
-    md::System sys(kind, md::Material{}, o, md::silo_walls(R));
-    // Jittered lattice of pitch 2a + 0.2 b, random angles and velocities in [-0.05, 0.05] m/s.
-    const double gap = 0.2 * b, pitch = 2 * a + gap;
-    const std::size_t per_row = static_cast<std::size_t>(std::floor((width - 2 * a - gap) / pitch)) + 1;
-    for (std::size_t k = 0; k < particles; ++k) {
-      md::ParticleSpec s;
-      const double u1 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k);
-      const double u2 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k + 1);
-      const double u3 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k + 2);
-      s.x = -R + a + gap + static_cast<double>(k % per_row) * pitch + 0.4 * gap * (u1 - 0.5);
-      s.y = a + gap + static_cast<double>(k / per_row) * pitch + 0.4 * gap * (u2 - 0.5);
-      s.angle = kind == md::ShapeKind::ellipse ? M_PI * u3 : 0.0;
-      s.vx = 0.1 * (philox_uniform(seed, md::streams::benchmark_bed_velocity, 2 * k) - 0.5);
-      s.vy = 0.1 * (philox_uniform(seed, md::streams::benchmark_bed_velocity, 2 * k + 1) - 0.5);
-      s.a = a;
-      s.b = b;
-      sys.add_particle(s);
-    }
     std::printf("shape: %s\naspect: %.17g\nparticles: %zu\nsilo_width_m: %.17g\nthreads: %d\n", shape.c_str(), aspect,
                 particles, width, threads);
-    const auto t0 = std::chrono::steady_clock::now();
-    sys.step(20000);  // 1 s at dt = 5e-5
+    md::State bed_state;
+    const bool loaded = !bed.empty() && load_bed(bed, bed_state);
+    if (loaded && (bed_state.shape != kind || bed_state.particles.size() != particles))
+      throw std::invalid_argument("--bed " + bed + " holds another shape or particle count");
+    auto build_and_settle = [&]() {
+      o.time_step = 5e-5;
+      md::System sys(kind, md::Material{}, o, md::silo_walls(R));
+      // Jittered lattice of pitch 2a + 0.2 b, random angles and velocities in [-0.05, 0.05] m/s.
+      const double gap = 0.2 * b, pitch = 2 * a + gap;
+      const std::size_t per_row = static_cast<std::size_t>(std::floor((width - 2 * a - gap) / pitch)) + 1;
+      for (std::size_t k = 0; k < particles; ++k) {
+        md::ParticleSpec s;
+        const double u1 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k);
+        const double u2 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k + 1);
+        const double u3 = philox_uniform(seed, md::streams::benchmark_bed_jitter, 3 * k + 2);
+        s.x = -R + a + gap + static_cast<double>(k % per_row) * pitch + 0.4 * gap * (u1 - 0.5);
+        s.y = a + gap + static_cast<double>(k / per_row) * pitch + 0.4 * gap * (u2 - 0.5);
+        s.angle = kind == md::ShapeKind::ellipse ? M_PI * u3 : 0.0;
+        s.vx = 0.1 * (philox_uniform(seed, md::streams::benchmark_bed_velocity, 2 * k) - 0.5);
+        s.vy = 0.1 * (philox_uniform(seed, md::streams::benchmark_bed_velocity, 2 * k + 1) - 0.5);
+        s.a = a;
+        s.b = b;
+        sys.add_particle(s);
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      sys.step(20000);  // 1 s at dt = 5e-5
+      o.time_step = 1e-5;
+      sys.set_options(o);
+      std::uint64_t relax = 0;
+      while (relax < 50000 && sys.kinetic_energy() > 1e-9 * static_cast<double>(particles)) {
+        sys.step(1000);
+        relax += 1000;
+      }
+      const auto t1 = std::chrono::steady_clock::now();
+      std::printf("settle_wall_seconds: %.3f\nsettle_relax_steps: %llu\n",
+                  std::chrono::duration<double>(t1 - t0).count(), static_cast<unsigned long long>(relax));
+      if (!bed.empty()) save_bed(bed, sys.state());
+      return sys;
+    };
     o.time_step = 1e-5;
-    sys.set_options(o);
-    std::uint64_t relax = 0;
-    while (relax < 50000 && sys.kinetic_energy() > 1e-9 * static_cast<double>(particles)) {
-      sys.step(1000);
-      relax += 1000;
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-    std::printf("settle_wall_seconds: %.3f\nsettle_relax_steps: %llu\nsettled_ke_per_particle_J: %.3e\n",
-                std::chrono::duration<double>(t1 - t0).count(), static_cast<unsigned long long>(relax),
+    md::System sys = loaded ? md::System(bed_state, md::Material{}, o, md::silo_walls(R)) : build_and_settle();
+    std::printf("bed_loaded: %s\nsettled_ke_per_particle_J: %.3e\n", loaded ? "yes" : "no",
                 sys.kinetic_energy() / static_cast<double>(particles));
     const std::uint64_t rebuilds0 = sys.neighbour_rebuilds();
     std::timespec c2, c3;
@@ -114,6 +179,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(steps), secs,
                 static_cast<unsigned long long>(sys.neighbour_rebuilds() - rebuilds0), sys.contacts().size(),
                 sys.kinetic_energy() / static_cast<double>(particles));
+    std::printf("cpu_particle_steps_per_second: %.6e\n", static_cast<double>(particles) * static_cast<double>(steps) / cpu);
     std::printf("particle_steps_per_second: %.6e\n", static_cast<double>(particles) * static_cast<double>(steps) / secs);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "md_benchmark: %s\n", e.what());

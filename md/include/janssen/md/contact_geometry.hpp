@@ -11,6 +11,8 @@
 // With u = G^-1 r: f'(l) = (1 - l)^2 u^T A_i u - l^2 u^T A_j u, so f'(0) > 0 > f'(1) brackets the
 // maximiser; contact point x_c = c_i + (1 - l) A_i u, normal n = u / |u| (from i toward j).
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "janssen/md/walls.hpp"
 
@@ -20,11 +22,61 @@ struct ShapeMatrix {
   double xx = 0, xy = 0, yy = 0;  // symmetric 2x2 [m^2]
 };
 
-// A = R diag(a^2, b^2) R^T.
+namespace detail {
+
+// sin x and cos x to about 1 ulp, without branches for |x| < 1e6 (std::sin, std::cos beyond).
+// x = k pi/2 + r, k = round(2x/pi), |r| <= pi/4, with pi/2 = p1 + p2 + p3 (p1, p2 of 33 bits, so
+// k p1 and k p2 are exact for |k| < 2^20); Taylor polynomials of sin r to r^17 and cos r to r^18
+// (truncation < 1e-19 on |r| <= pi/4); the quadrant k mod 4 swaps and negates them.
+inline void sin_cos(double x, double& sin_x, double& cos_x) {
+  if (!(std::fabs(x) < 1e6)) {
+    sin_x = std::sin(x);
+    cos_x = std::cos(x);
+    return;
+  }
+  constexpr double two_over_pi = 0.63661977236758134308, round_shift = 6755399441055744.0;  // 1.5 * 2^52
+  constexpr double p1 = 1.5707963267341256, p2 = 6.077100506303966e-11, p3 = 2.0222662487959506e-21;
+  const double kd = (x * two_over_pi + round_shift) - round_shift;  // round to nearest
+  const double r = ((x - kd * p1) - kd * p2) - kd * p3, r2 = r * r;
+  const double sr =
+      r + r * r2 *
+              (-1.6666666666666666667e-1 +
+               r2 * (8.3333333333333333333e-3 +
+                     r2 * (-1.9841269841269841270e-4 +
+                           r2 * (2.7557319223985890653e-6 +
+                                 r2 * (-2.5052108385441718775e-8 +
+                                       r2 * (1.6059043836821614599e-10 +
+                                             r2 * (-7.6471637318198164759e-13 + r2 * 2.8114572543455207632e-15)))))));
+  const double cr =
+      1.0 + r2 * (-0.5 +
+                  r2 * (4.1666666666666666667e-2 +
+                        r2 * (-1.3888888888888888889e-3 +
+                              r2 * (2.4801587301587301587e-5 +
+                                    r2 * (-2.7557319223985890653e-7 +
+                                          r2 * (2.0876756987868098979e-9 +
+                                                r2 * (-1.1470745597729724714e-11 +
+                                                      r2 * (4.7794773323873852974e-14 +
+                                                            r2 * -1.5619206968586226462e-16))))))));
+  // quadrant q: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for q = 0, 1, 2, 3
+  const std::uint64_t q = static_cast<std::uint64_t>(static_cast<std::int64_t>(kd)) & 3u;
+  const std::uint64_t swap = 0u - (q & 1u);
+  std::uint64_t bs, bc;
+  std::memcpy(&bs, &sr, sizeof bs);
+  std::memcpy(&bc, &cr, sizeof bc);
+  const std::uint64_t out_s = ((bs & ~swap) | (bc & swap)) ^ ((q & 2u) << 62);
+  const std::uint64_t out_c = ((bc & ~swap) | (bs & swap)) ^ (((q + 1u) & 2u) << 62);
+  std::memcpy(&sin_x, &out_s, sizeof sin_x);
+  std::memcpy(&cos_x, &out_c, sizeof cos_x);
+}
+
+}  // namespace detail
+
+// A = R diag(a^2, b^2) R^T = (a^2 + b^2)/2 I + (a^2 - b^2)/2 [[cos 2t, sin 2t], [sin 2t, -cos 2t]].
 inline ShapeMatrix shape_matrix(double a, double b, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  const double a2 = a * a, b2 = b * b;
-  return {a2 * c * c + b2 * s * s, (a2 - b2) * c * s, a2 * s * s + b2 * c * c};
+  double s2, c2;
+  detail::sin_cos(2.0 * angle, s2, c2);
+  const double p = 0.5 * (a * a + b * b), q = 0.5 * (a * a - b * b);
+  return {p + q * c2, q * s2, p - q * c2};
 }
 
 // Result of one contact test. touching == false leaves the other fields unspecified except lambda.
@@ -77,19 +129,30 @@ inline double pw_f(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix
   return l * m * (rx * ux + ry * uy);
 }
 
-// stop_if_separated: return after the first evaluation when f(lambda0) >= 1 (then F >= 1: no
-// overlap), which makes the separation test of a warm-started pair cost one evaluation.
-inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix& B,
-                                      double lambda0, int max_iterations, double tolerance,
-                                      bool stop_if_separated = false) {
+// G(l) = (1 - l) A + l B with det G and q = r^T adj(G) r [m^4], so f(l) = l (1 - l) q / det G.
+struct PwMatrix {
+  double gxx, gxy, gyy, det, q;
+};
+
+inline PwMatrix pw_matrix(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix& B, double l) {
+  const double m = 1.0 - l;
+  const double gxx = m * A.xx + l * B.xx, gxy = m * A.xy + l * B.xy, gyy = m * A.yy + l * B.yy;
+  return {gxx, gxy, gyy, gxx * gyy - gxy * gxy, gyy * rx * rx - 2.0 * gxy * rx * ry + gxx * ry * ry};
+}
+
+// f(l) >= 1 (so F >= 1: no overlap) without a division: l (1 - l) q >= det G (det G > 0).
+inline bool pw_separated(const PwMatrix& G, double l) { return l * (1.0 - l) * G.q >= G.det; }
+
+// The maximiser started at l in (0, 1) with G = pw_matrix(rx, ry, A, B, l) already formed.
+inline PerramWertheim perram_wertheim_from(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix& B,
+                                           double l, PwMatrix G, int max_iterations, double tolerance) {
   double lo = 0.0, hi = 1.0;
-  double l = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
   PerramWertheim out;
   for (int it = 1; it <= max_iterations; ++it) {
     out.iterations = it;
     const double m = 1.0 - l;
-    const double gxx = m * A.xx + l * B.xx, gxy = m * A.xy + l * B.xy, gyy = m * A.yy + l * B.yy;
-    const double idet = 1.0 / (gxx * gyy - gxy * gxy);
+    const double gxx = G.gxx, gxy = G.gxy, gyy = G.gyy;
+    const double idet = 1.0 / G.det;
     const double ux = (gyy * rx - gxy * ry) * idet, uy = (gxx * ry - gxy * rx) * idet;
     const double Aux = A.xx * ux + A.xy * uy, Auy = A.xy * ux + A.yy * uy;
     const double Bux = B.xx * ux + B.xy * uy, Buy = B.xy * ux + B.yy * uy;
@@ -102,13 +165,9 @@ inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A
     const double gp = -2.0 * m * uAu - 2.0 * l * uBu + 2.0 * (upx * wx + upy * wy);
     out.lambda = l;
     out.lambda_next = l;
-    out.F = l * m * (rx * ux + ry * uy);
+    out.F = l * m * G.q * idet;  // r^T u = q / det
     out.ux = ux;
     out.uy = uy;
-    if (stop_if_separated && it == 1 && out.F >= 1.0) {
-      out.separated_early = true;
-      break;
-    }
     // Converged: the Newton step delta = -f'/f'' is below tolerance. Finish on the quadratic model:
     // lambda + delta (error O(delta^2)), F = f + f' delta / 2 (error O(delta^3)), u + delta u'
     // (error O(delta^2)); so a warm-started pair costs one evaluation.
@@ -128,14 +187,36 @@ inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A
     double next = (gp < 0.0) ? l - g / gp : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // bisection safeguard
     l = next;
+    G = pw_matrix(rx, ry, A, B, l);
   }
   return out;
 }
 
+// stop_if_separated: return after the first point when f(lambda0) >= 1 (then F >= 1: no
+// overlap; u is then not computed), which makes the separation test of a warm-started pair cost
+// one division-free evaluation.
+inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A, const ShapeMatrix& B,
+                                      double lambda0, int max_iterations, double tolerance,
+                                      bool stop_if_separated = false) {
+  const double l = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
+  const PwMatrix G = pw_matrix(rx, ry, A, B, l);
+  if (stop_if_separated && pw_separated(G, l)) {
+    PerramWertheim out;
+    out.F = l * (1.0 - l) * G.q / G.det;
+    out.lambda = out.lambda_next = l;
+    out.iterations = 1;
+    out.separated_early = true;
+    return out;
+  }
+  return perram_wertheim_from(rx, ry, A, B, l, G, max_iterations, tolerance);
+}
+
 // Ellipse-ellipse contact. Cheap rejections first: bounding circles (d >= ai + aj), then
-// f(lambda0) >= 1 (F >= f(l) for every l, so no overlap). g.lambda is the warm start for the
-// next call (PerramWertheim::lambda_next). line_of_centres: the normal is r/d and
-// the contact point is projected onto the line of centres (the normal force has no torque).
+// f(lambda0) >= 1 (pw_separated, no division); only pairs that pass both run the maximiser, from
+// the G(lambda0) already formed. A rejected pair keeps g.lambda = lambda0; otherwise
+// g.lambda is the warm start for the next call
+// (PerramWertheim::lambda_next). line_of_centres: the normal is r/d and the contact point is
+// projected onto the line of centres (the normal force has no torque).
 inline ContactGeometry ellipse_ellipse_contact(double xi, double yi, double ai, const ShapeMatrix& A, double xj,
                                                double yj, double aj, const ShapeMatrix& B, double lambda0,
                                                bool line_of_centres, int max_iterations, double tolerance) {
@@ -144,22 +225,28 @@ inline ContactGeometry ellipse_ellipse_contact(double xi, double yi, double ai, 
   const double rx = xj - xi, ry = yj - yi;
   const double d2 = rx * rx + ry * ry, rs = ai + aj;
   if (d2 >= rs * rs || d2 == 0.0) return g;
-  const PerramWertheim pw = perram_wertheim(rx, ry, A, B, lambda0, max_iterations, tolerance, true);
+  const double l0 = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
+  const PwMatrix G0 = pw_matrix(rx, ry, A, B, l0);
+  if (pw_separated(G0, l0)) return g;
+  const PerramWertheim pw = perram_wertheim_from(rx, ry, A, B, l0, G0, max_iterations, tolerance);
   g.lambda = pw.lambda_next;
   if (!(pw.F < 1.0)) return g;
-  const double d = std::sqrt(d2);
+  // One division for 1/sqrt(F) and 1/|u|: inv = 1/(sqrt(F) |u|).
+  const double d = std::sqrt(d2), sF = std::sqrt(pw.F), su = std::sqrt(pw.ux * pw.ux + pw.uy * pw.uy);
+  const double inv = 1.0 / (sF * su);
   g.touching = true;
-  g.overlap = d * (1.0 / std::sqrt(pw.F) - 1.0);
+  g.overlap = d * (su * inv - 1.0);
   const double m = 1.0 - pw.lambda;
   const double px = m * (A.xx * pw.ux + A.xy * pw.uy), py = m * (A.xy * pw.ux + A.yy * pw.uy);
   if (line_of_centres) {
-    g.nx = rx / d;
-    g.ny = ry / d;
+    const double id = 1.0 / d;
+    g.nx = rx * id;
+    g.ny = ry * id;
     const double s = px * g.nx + py * g.ny;
     g.cx = xi + s * g.nx;
     g.cy = yi + s * g.ny;
   } else {
-    const double un = 1.0 / std::sqrt(pw.ux * pw.ux + pw.uy * pw.uy);
+    const double un = sF * inv;
     g.nx = pw.ux * un;
     g.ny = pw.uy * un;
     g.cx = xi + px;
@@ -170,12 +257,17 @@ inline ContactGeometry ellipse_ellipse_contact(double xi, double yi, double ai, 
 
 // Particle-wall contact, exact from the support function h(w) = sqrt(w^T A w) (disks: h = r):
 // eps = h - (w . c - offset), w the wall normal into the domain; normal n = -w; contact point
-// midway between the deepest point c - A w / h and the wall line.
-inline ContactGeometry ellipse_wall_contact(double x, double y, const ShapeMatrix& A, const Wall& w) {
+// midway between the deepest point c - A w / h and the wall line. reach: any bound on h (the
+// semi-major axis a); a particle with w . c - offset >= reach is rejected before forming A w.
+inline ContactGeometry ellipse_wall_contact(double x, double y, const ShapeMatrix& A, const Wall& w,
+                                            double reach = HUGE_VAL) {
   ContactGeometry g;
   const double dist = w.nx * x + w.ny * y - w.offset;
+  if (dist >= reach) return g;
   const double Awx = A.xx * w.nx + A.xy * w.ny, Awy = A.xy * w.nx + A.yy * w.ny;
-  const double h = std::sqrt(w.nx * Awx + w.ny * Awy);
+  const double h2 = w.nx * Awx + w.ny * Awy;
+  if (dist > 0.0 && dist * dist >= h2) return g;  // dist >= h without the square root
+  const double h = std::sqrt(h2);
   if (dist >= h) return g;
   g.touching = true;
   g.overlap = h - dist;
