@@ -29,6 +29,16 @@ struct EllipseShape {
   static constexpr bool is_ellipse = true;
 };
 
+// The cheap part of the ellipse pair kernel is inlined into the force loop, the contact part kept
+// out of line (inlining all of it was slower).
+#if defined(__GNUC__)
+#define JANSSEN_MD_ALWAYS_INLINE inline __attribute__((always_inline))
+#define JANSSEN_MD_NOINLINE __attribute__((noinline))
+#else
+#define JANSSEN_MD_ALWAYS_INLINE inline
+#define JANSSEN_MD_NOINLINE
+#endif
+
 // Per-pair result of the force loop: force on i and the torques on i and j.
 struct PairForce {
   double fx, fy, ti, tj;
@@ -196,27 +206,63 @@ struct System::Impl {
     ++rebuilds;
   }
 
-  // Relative velocity of i's surface with respect to j's at the contact point c.
+  // One pair of the force loop. Ellipses: the bounding-circle and f(l_stored) >= 1 rejections are
+  // inlined into the loop; pairs past them go to the out-of-line ellipse_pair_past_rejection.
   template <class S>
   void pair_kernel(std::size_t k, double dt, double* spring_k, bool write_records) {
     const std::uint32_t i = pair_i[k], j = pair_j[k];
-    ContactGeometry g;
     if constexpr (S::is_ellipse) {
       const double rx = p.x[j] - p.x[i], ry = p.y[j] - p.y[i], rs = p.a[i] + p.a[j];
-      const bool near = rx * rx + ry * ry < rs * rs;
-      g = ellipse_ellipse_contact(p.x[i], p.y[i], p.a[i], shape_m[i], p.x[j], p.y[j], p.a[j], shape_m[j],
-                                  lambda[k], options.ellipse_force == EllipseForce::line_of_centres,
-                                  options.pw_max_iterations, options.pw_tolerance);
-      if (write_records) lambda[k] = near ? g.lambda : 0.5;
+      const double d2 = rx * rx + ry * ry;
+      if (!(d2 < rs * rs) || d2 == 0.0) {
+        if (write_records && !(d2 < rs * rs)) lambda[k] = 0.5;  // bounding circles apart
+        clear_pair(k, spring_k);
+        return;
+      }
+      const double lambda0 = lambda[k], l0 = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
+      const PwMatrix G0 = pw_matrix(rx, ry, shape_m[i], shape_m[j], l0);
+      if (pw_separated(G0, l0)) {  // the record keeps its lambda
+        clear_pair(k, spring_k);
+        return;
+      }
+      ellipse_pair_past_rejection(k, dt, spring_k, write_records, rx, ry, d2, l0, G0);
     } else {
+      ContactGeometry g;  // assigned, not initialised: GCC then keeps the fields in registers
       g = disk_disk_contact(p.x[i], p.y[i], p.a[i], p.x[j], p.y[j], p.a[j]);
+      if (!g.touching) {
+        clear_pair(k, spring_k);
+        return;
+      }
+      pair_force_from(k, i, j, g, dt, spring_k);
     }
+  }
+
+  JANSSEN_MD_NOINLINE void ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k,
+                                                       bool write_records, double rx, double ry, double d2,
+                                                       double l0, const PwMatrix& G0) {
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
+    ContactGeometry g;
+    g = ellipse_ellipse_contact_past_rejection(
+        p.x[i], p.y[i], shape_m[i], shape_m[j], rx, ry, d2, l0, G0,
+        options.ellipse_force == EllipseForce::line_of_centres, options.pw_max_iterations, options.pw_tolerance);
+    if (write_records) lambda[k] = g.lambda;
     if (!g.touching) {
-      *spring_k = 0.0;
-      pair_force[k] = PairForce{0, 0, 0, 0};
-      pair_touch[k] = 0;
+      clear_pair(k, spring_k);
       return;
     }
+    pair_force_from(k, i, j, g, dt, spring_k);
+  }
+
+  JANSSEN_MD_ALWAYS_INLINE void clear_pair(std::size_t k, double* spring_k) {
+    *spring_k = 0.0;
+    pair_force[k] = PairForce{0, 0, 0, 0};
+    pair_touch[k] = 0;
+  }
+
+  // Force of a touching pair from its geometry; v_c is the velocity of i's surface relative to j's
+  // at the contact point c.
+  JANSSEN_MD_ALWAYS_INLINE void pair_force_from(std::size_t k, std::uint32_t i, std::uint32_t j,
+                                                const ContactGeometry& g, double dt, double* spring_k) {
     const double rix = g.cx - p.x[i], riy = g.cy - p.y[i];
     const double rjx = g.cx - p.x[j], rjy = g.cy - p.y[j];
     const double dvx = (p.vx[i] - p.omega[i] * riy) - (p.vx[j] - p.omega[j] * rjy);

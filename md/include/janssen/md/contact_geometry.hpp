@@ -211,6 +211,11 @@ inline PerramWertheim perram_wertheim(double rx, double ry, const ShapeMatrix& A
   return perram_wertheim_from(rx, ry, A, B, l, G, max_iterations, tolerance);
 }
 
+inline ContactGeometry ellipse_ellipse_contact_past_rejection(double xi, double yi, const ShapeMatrix& A,
+                                                              const ShapeMatrix& B, double rx, double ry, double d2,
+                                                              double l0, const PwMatrix& G0, bool line_of_centres,
+                                                              int max_iterations, double tolerance);
+
 // Ellipse-ellipse contact. Cheap rejections first: bounding circles (d >= ai + aj), then
 // f(lambda0) >= 1 (pw_separated, no division); only pairs that pass both run the maximiser, from
 // the G(lambda0) already formed. A rejected pair keeps g.lambda = lambda0; otherwise
@@ -228,7 +233,19 @@ inline ContactGeometry ellipse_ellipse_contact(double xi, double yi, double ai, 
   const double l0 = (lambda0 > 0.0 && lambda0 < 1.0) ? lambda0 : 0.5;
   const PwMatrix G0 = pw_matrix(rx, ry, A, B, l0);
   if (pw_separated(G0, l0)) return g;
-  const PerramWertheim pw = perram_wertheim_from(rx, ry, A, B, l0, G0, max_iterations, tolerance);
+  return ellipse_ellipse_contact_past_rejection(xi, yi, A, B, rx, ry, d2, l0, G0, line_of_centres, max_iterations,
+                                                tolerance);
+}
+
+// The part of ellipse_ellipse_contact after both rejections: r = c_j - c_i, d2 = |r|^2,
+// G0 = pw_matrix(rx, ry, A, B, l0) with l0 in (0, 1) the warm start.
+inline ContactGeometry ellipse_ellipse_contact_past_rejection(double xi, double yi, const ShapeMatrix& A,
+                                                              const ShapeMatrix& B, double rx, double ry, double d2,
+                                                              double l0, const PwMatrix& G0, bool line_of_centres,
+                                                              int max_iterations, double tolerance) {
+  ContactGeometry g;
+  PerramWertheim pw;
+  pw = perram_wertheim_from(rx, ry, A, B, l0, G0, max_iterations, tolerance);
   g.lambda = pw.lambda_next;
   if (!(pw.F < 1.0)) return g;
   // One division for 1/sqrt(F) and 1/|u|: inv = 1/(sqrt(F) |u|).
