@@ -5,7 +5,8 @@
 // kinetic energy per particle is below 1e-9 J or 5e4 steps), then times S steps at dt = 1e-5.
 // The last line is `particle_steps_per_second: <value>`.
 // --bed FILE: load the settled bed from FILE if it exists (no settling), else settle and save it
-// there; so two builds can be timed on the same bed (raw binary State, this program's own format).
+// there, so two builds can be timed on the same bed (raw binary State in this program's own format).
+// The line before the last is the same rate by process CPU time (cpu_particle_steps_per_second).
 #include <CLI/CLI.hpp>
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
