@@ -29,7 +29,12 @@ namespace detail {
 // k p1 and k p2 are exact for |k| < 2^20); Taylor polynomials of sin r to r^17 and cos r to r^18
 // (truncation < 1e-19 on |r| <= pi/4); the quadrant k mod 4 swaps and negates them.
 inline void sin_cos(double x, double& sin_x, double& cos_x) {
-  if (!(std::fabs(x) < 1e6)) {
+#if defined(__FAST_MATH__)
+  const bool use_std = true;  // reassociation would break the rounding and the Cody-Waite reduction
+#else
+  const bool use_std = !(std::fabs(x) < 1e6);
+#endif
+  if (use_std) {
     sin_x = std::sin(x);
     cos_x = std::cos(x);
     return;
