@@ -8,3 +8,4 @@ janssen_add_catch_test(test_md
 janssen_add_catch_test(test_silo_measure SOURCES test_silo_measure.cpp LIBS janssen::md LABELS md)
 janssen_add_catch_test(test_silo_state_io SOURCES test_silo_state_io.cpp LIBS janssen::md LABELS md)
 janssen_add_catch_test(test_silo_fill SOURCES test_silo_fill.cpp LIBS janssen::md LABELS md)
+janssen_add_catch_test(test_md_wall_shear SOURCES test_md_wall_shear.cpp LIBS janssen::md LABELS md)
