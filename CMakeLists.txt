@@ -17,6 +17,7 @@ option(JANSSEN_LONG_TESTS "Register the long validation runs with CTest (label '
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
+include(cmake/Sanitizers.cmake)  # JANSSEN_SANITIZE, JANSSEN_FUZZ (docs/reliability.md)
 
 if(JANSSEN_BUILD_TESTS)
   enable_testing()  # before the modules: validation/ registers its programs as tests
@@ -29,6 +30,9 @@ add_subdirectory(validation)
 
 if(JANSSEN_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(JANSSEN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Package export: find_package(Janssen CONFIG REQUIRED) -> janssen::core, janssen::estimation, janssen::md

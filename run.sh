@@ -4,6 +4,8 @@
 #   ./run.sh pipeline   build and run the main job on the built-in `quick` scene into out/quick/
 #   ./run.sh bench      build and run the benchmark programs (figures for docs/benchmarks.md)
 #   ./run.sh validate   build and run the long validation runs (ctest -L long)
+#   ./run.sh sanitize   clang-14 ASan+UBSan build (preset sanitize, build-sanitize/), unit tests under it
+#   ./run.sh fuzz       the same build, each libFuzzer target for FUZZ_SECONDS (default 20) and its regressions
 # Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra configure flags).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -11,10 +13,11 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 PACKAGES=(cmake g++ ninja-build pkg-config libeigen3-dev libboost-dev libsundials-dev libgsl-dev libhdf5-dev
           catch2 librandom123-dev libtomlplusplus-dev libcli11-dev libfmt-dev libbenchmark-dev nlohmann-json3-dev
           python3 python3-mpmath python3-matplotlib python3-h5py python3-numpy)
+SANITIZE_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)  # ./run.sh sanitize / fuzz: clang, libFuzzer, OpenMP
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
-usage() { sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; }
 
 install_packages() {
   local missing=() p
@@ -49,6 +52,18 @@ case "$cmd" in
     install_packages "${PACKAGES[@]}"
     configure_and_build -DJANSSEN_LONG_TESTS=ON
     ctest --test-dir "$BUILD_DIR" --output-on-failure -L long "$@"
+    ;;
+  sanitize)
+    install_packages "${PACKAGES[@]}" "${SANITIZE_PACKAGES[@]}"
+    cmake --preset sanitize ${CMAKE_ARGS:-}
+    cmake --build --preset sanitize -j "$JOBS"
+    ctest --preset sanitize -j "$JOBS" "$@"
+    ;;
+  fuzz)
+    install_packages "${PACKAGES[@]}" "${SANITIZE_PACKAGES[@]}"
+    cmake --preset sanitize -DJANSSEN_FUZZ_SECONDS="${FUZZ_SECONDS:-20}" ${CMAKE_ARGS:-}
+    cmake --build --preset sanitize -j "$JOBS"
+    ctest --preset fuzz -j "$JOBS" "$@"
     ;;
   pipeline)
     install_packages "${PACKAGES[@]}"

@@ -21,6 +21,7 @@ add_subdirectory(montecarlo)   # random streams, gamma variates, path solvers
 add_subdirectory(estimation)
 add_subdirectory(md)
 add_subdirectory(validation)   # the command line and programs
+add_subdirectory(reliability)  # crash and resume, file errors, numerical stress (docs/reliability.md)
 
 # A downstream project: installs this build into a scratch prefix, then configures, builds and
 # runs tests/consumer (whose main.cpp is the README's usage example) with find_package(Janssen).

@@ -1,5 +1,8 @@
 #include "h5.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
 namespace janssen::md::h5 {
@@ -43,30 +46,98 @@ Handle string_type() {
   return t;
 }
 
+const char kSealMagic[] = "janssen-h5-seal v1\n";
+
+// 64-bit FNV-1a of the bytes of `in` from its current position to the end; `size` gets the count.
+std::uint64_t fnv1a64(std::istream& in, std::uint64_t& size) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  char buf[65536];
+  size = 0;
+  while (in) {
+    in.read(buf, sizeof buf);
+    const std::streamsize n = in.gcount();
+    for (std::streamsize k = 0; k < n; ++k) h = (h ^ std::uint8_t(buf[k])) * 0x100000001b3ULL;
+    size += std::uint64_t(n);
+  }
+  return h;
+}
+
+std::string seal_text(std::uint64_t size, std::uint64_t hash) {
+  char line[96];
+  std::snprintf(line, sizeof line, "size %llu\nfnv1a64 %016llx\n", (unsigned long long)size, (unsigned long long)hash);
+  return std::string(kSealMagic) + line;
+}
+
+std::uint64_t fnv1a64(const unsigned char* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 0x100000001b3ULL;
+  return h;
+}
+
+void check_seal(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot open the file for reading");
+  std::string block(kSealBytes, '\0');
+  f.read(&block[0], std::streamsize(kSealBytes));
+  if (f.gcount() != std::streamsize(kSealBytes) || block.compare(0, sizeof kSealMagic - 1, kSealMagic) != 0)
+    throw std::runtime_error(path + ": not an HDF5 file written by janssen (no janssen-h5-seal block at the start: "
+                                    "a foreign file, an older janssen file or a damaged first block)");
+  std::uint64_t size = 0;
+  const std::uint64_t hash = fnv1a64(f, size);
+  const std::string expected = block.substr(0, block.find('\0'));
+  const std::string actual = seal_text(size + kSealBytes, hash);
+  if (expected != actual)
+    throw std::runtime_error(path + ": the file is truncated or corrupted (its seal says " + expected.substr(sizeof kSealMagic - 1) +
+                             " but the file has " + actual.substr(sizeof kSealMagic - 1) + ")");
+}
+
 }  // namespace
 
 File File::create(const std::string& path) {
   Quiet q;
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::Kind::plist);
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::plist);
+  if (H5Pset_userblock(fcpl.id(), kSealBytes) < 0) throw std::runtime_error("HDF5: cannot set the user block size");
+  // Built in memory (core driver, no backing store) and written by close() with checked writes: HDF5
+  // 1.10.8 left a file whose flush failed (disk full) half-closed, and crashed closing it at exit.
+  if (H5Pset_fapl_core(fapl.id(), 1 << 16, 0) < 0) throw std::runtime_error("HDF5: cannot select the core driver");
   // Latest format is not needed; keep files readable by HDF5 1.8 tools.
-  hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
+  hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
   if (id < 0) throw std::runtime_error("cannot create HDF5 file " + path);
-  return File(Handle(id, Handle::Kind::file), path);
+  return File(Handle(id, Handle::Kind::file), path, true);
 }
 
 File File::open_read(const std::string& path) {
   Quiet q;
+  check_seal(path);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw std::runtime_error(path + ": not an HDF5 file (or not readable)");
   hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw std::runtime_error("cannot open HDF5 file " + path);
-  return File(Handle(id, Handle::Kind::file), path);
+  return File(Handle(id, Handle::Kind::file), path, false);
 }
 
 void File::close() {
   Quiet q;
   if (!handle_.valid()) return;
+  if (!created_) {
+    if (H5Fclose(handle_.release()) < 0) fail("close");
+    return;
+  }
+  // The in-memory image (the HDF5 data after the user block), then the seal and the image to path_.
   if (H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) fail("flush");
+  const ssize_t size = H5Fget_file_image(handle_.id(), nullptr, 0);
+  if (size <= 0) fail("getting the file image");
+  std::vector<unsigned char> image(std::size_t(size), 0);
+  if (H5Fget_file_image(handle_.id(), image.data(), image.size()) != size) fail("getting the file image");
   if (H5Fclose(handle_.release()) < 0) fail("close");
+  std::string block = seal_text(kSealBytes + image.size(), fnv1a64(image.data(), image.size()));
+  block.resize(kSealBytes, '\0');
+  std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot create HDF5 file " + path_);
+  out.write(block.data(), std::streamsize(block.size()));
+  out.write(reinterpret_cast<const char*>(image.data()), std::streamsize(image.size()));
+  out.close();
+  if (!out) throw std::runtime_error("writing " + path_ + " failed (disk full or I/O error)");
 }
 
 void File::fail(const std::string& what) const { throw std::runtime_error(path_ + ": HDF5 " + what + " failed"); }

@@ -47,9 +47,16 @@ class Quiet {
   void* data_ = nullptr;
 };
 
+// Seal: files made by File::create keep their first kSealBytes as an HDF5 user block (HDF5 skips it);
+// close() writes there "janssen-h5-seal v1\nsize N\nfnv1a64 H\n" (N = file size, H = 64-bit FNV-1a
+// of every byte after the block). open_read checks the seal before HDF5 parses anything: the HDF5
+// 1.10 parser can crash on corrupted metadata (found by fuzz/fuzz_state_h5), so a truncated or
+// corrupted file must be refused first. A file without a seal is refused too.
+constexpr std::size_t kSealBytes = 512;
+
 class File {
  public:
-  // create: truncates/creates `path`; otherwise opens read-only.
+  // create: truncates/creates `path` (sealed on close()); otherwise opens read-only after checking the seal.
   static File create(const std::string& path);
   static File open_read(const std::string& path);
   const std::string& path() const { return path_; }
@@ -83,7 +90,7 @@ class File {
   bool has_attr(const std::string& object, const std::string& name) const;
 
  private:
-  File(Handle h, std::string path) : handle_(std::move(h)), path_(std::move(path)) {}
+  File(Handle h, std::string path, bool created) : handle_(std::move(h)), path_(std::move(path)), created_(created) {}
   [[noreturn]] void fail(const std::string& what) const;
   void write_raw(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
                  const std::vector<hsize_t>& dims);
@@ -92,6 +99,7 @@ class File {
 
   Handle handle_;
   std::string path_;
+  bool created_ = false;
 };
 
 }  // namespace janssen::md::h5

@@ -153,10 +153,19 @@ Measurement measure(const PileSnapshot& s, const MeasureOptions& options) {
   const double R = 0.5 * width;
   m.half_width = R;
   m.particles = n;
+  // Bounded work: at most 1e6 particle-wide columns of the top surface (found by fuzz/fuzz_state_h5).
+  const double columns = width / (2.0 * s.particle_extent);
+  if (!(columns <= 1e6)) bad("janssen::md::measure", "silo width / particle size", columns, "<= 1e6");
   m.top_height = top_surface(s);
   m.total_weight = double(n) * s.particle_mass * s.gravity;
   const double fill_height = m.top_height - s.floor_y;
   if (!(fill_height > 0)) bad("janssen::md::measure", "top surface height above the floor", fill_height, "> 0");
+  // Bounded work: at most 1e6 sections and slabs (a stray particle far above the pile, or a tiny
+  // spacing, once made this loop run for minutes: found by fuzz/fuzz_state_h5).
+  const double grid_points = fill_height / (std::min(options.section_spacing, options.love_weber_slab) * R);
+  if (!(grid_points <= 1e6))
+    bad("janssen::md::measure", "fill height / (min(section_spacing, love_weber_slab) R)", grid_points,
+        "<= 1e6 sections (a particle far above the pile, or a spacing too small)");
   m.gamma = m.total_weight / (width * fill_height);
   m.packing_fraction = double(n) * s.particle_area / (width * fill_height);
   m.kinetic_energy = s.kinetic_energy;

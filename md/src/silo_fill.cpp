@@ -119,6 +119,33 @@ struct SiloFill::Impl {
     if (p.size() > 0) mean_force_ratio /= double(p.size());
   }
 
+  // Energy guard: no particle can hold more than its potential energy at the release height plus
+  // the release energy, E_i <= m_i g H + m_i v_r^2 + I_i w_r^2 / 2 with H = highest point + (gap + 1) a
+  // (v_r, w_r: release_speed, release_spin). A total kinetic energy above 10 sum_i E_i, or not
+  // finite, means the integration is injecting energy: std::runtime_error naming the time step.
+  void check_energy(double total, double dt) const {
+    const Particles& p = sys.particles();
+    const double g = sys.material().gravity;
+    double top = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.y[i] + std::max(p.a[i], p.b[i]));
+    const double height = top + (opt.release_gap + 1) * a;
+    double bound = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      bound += p.mass[i] * g * height + p.mass[i] * opt.release_speed * opt.release_speed +
+               0.5 * p.inertia[i] * opt.release_spin * opt.release_spin;
+    if (total <= 10 * bound) return;
+    char msg[640];
+    std::snprintf(msg, sizeof msg,
+                  "janssen::md::SiloFill: kinetic energy %.6g J at t = %.6g s exceeds 10 x the energy the %zu particles "
+                  "can have gained (%.6g J): the integration is unstable; the likely cause is the time step %.6g s "
+                  "against the stability limit %.6g s (max_time_step_fraction x contact time %.6g s)%s",
+                  total, sys.time(), p.size(), bound, dt, sys.max_stable_time_step(), sys.contact_time(),
+                  opt.allow_unstable_time_step || engine.allow_unstable_time_step
+                      ? "; allow_unstable_time_step skipped the engine's check"
+                      : "");
+    throw std::runtime_error(msg);
+  }
+
   void drop() {
     const Particles& p = sys.particles();
     double top = 0;  // floor at y = 0
@@ -157,6 +184,7 @@ struct SiloFill::Impl {
     sys.step(steps_per_check(opt.check_interval, dt));
     double total, max, last, force_ratio, mean_force_ratio;
     kinetic(total, max, last, force_ratio, mean_force_ratio);
+    check_energy(total, dt);
     const double n = double(std::max<std::size_t>(1, sys.size()));
     prog.time = sys.time();
     prog.steps = sys.steps();

@@ -1,5 +1,6 @@
 #include "janssen/md/state_io.hpp"
 
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <functional>
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include "h5.hpp"
+#include "janssen/md/particles.hpp"
 
 namespace janssen::md {
 
@@ -203,6 +205,38 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.attr("/progress", "quiet_checks", std::int64_t(p.quiet_checks));
     f.attr("/progress", "quenches", std::int64_t(p.quenches));
   });
+}
+
+void validate_filling(const FillingRecord& r, const std::string& path) {
+  try {
+    r.fill.validate();
+    r.material.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": /parameters: " + e.what());
+  }
+  const Particles& q = r.state.particles;
+  for (const auto& c : particle_columns)
+    for (std::size_t i = 0; i < (q.*(c.member)).size(); ++i) {
+      const double v = (q.*(c.member))[i];
+      const bool positive = c.member == &Particles::a || c.member == &Particles::b || c.member == &Particles::mass ||
+                            c.member == &Particles::inertia;
+      if (!std::isfinite(v) || (positive && !(v > 0)))
+        throw std::runtime_error(path + ": /state/particles/" + c.name + "[" + std::to_string(i) + "] = " +
+                                 std::to_string(v) + (positive ? " is not finite and > 0" : " is not finite"));
+    }
+  // Every particle of a filling has the semi-axes of its fill options and the material's mass.
+  const auto [a, b] = semi_axes_for_aspect(r.fill.aspect, r.fill.ab_product);
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q.a[i] != a || q.b[i] != b || q.mass[i] != r.material.mass || q.inertia[i] != q.mass[i] * (a * a + b * b) / 4.0)
+      throw std::runtime_error(path + ": /state/particles a, b, mass, inertia [" + std::to_string(i) +
+                               "] differ from the fill parameters and material (a = " + std::to_string(a) +
+                               ", b = " + std::to_string(b) + ", mass = " + std::to_string(r.material.mass) + ")");
+  if (!std::isfinite(r.state.time)) throw std::runtime_error(path + ": /state@time is not finite");
+  for (std::size_t k = 0; k < r.state.contacts.size(); ++k) {
+    const ContactHistory& c = r.state.contacts[k];
+    if (!std::isfinite(c.tangential_displacement) || !std::isfinite(c.lambda))
+      throw std::runtime_error(path + ": /state/contacts entry " + std::to_string(k) + " is not finite");
+  }
 }
 
 FillingRecord read_filling(const std::string& path) {

@@ -30,6 +30,16 @@ void write_file_atomically(const std::filesystem::path& path, bool force,
   }
 }
 
+void require_writable_folder(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("output file " + path.string() + ": folder " + dir.string() + " does not exist");
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error("output file " + path.string() + ": folder " + dir.string() + " is not writable");
+}
+
 std::string format_double(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

@@ -49,6 +49,7 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   std::error_code ec;
   if (fs::exists(args.out, ec) && !args.force)
     throw std::runtime_error("output file " + args.out + " exists; pass --force to overwrite it");
+  require_writable_folder(args.out);  // the checkpoint and the output go there
   if (args.threads < 1) throw std::runtime_error("--threads " + std::to_string(args.threads) + ": expected >= 1");
   const double every = args.checkpoint_every >= 0 ? args.checkpoint_every : scene.checkpoint_every;
 
@@ -69,6 +70,7 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
     if (!fs::exists(checkpoint, ec))
       throw std::runtime_error("--resume: no checkpoint " + checkpoint + " to resume");
     md::FillingRecord rec = md::read_filling(checkpoint);
+    md::validate_filling(rec, checkpoint);
     if (rec.scene_text != scene.text)
       throw std::runtime_error("--resume: the scene of " + checkpoint + " differs from --scene " + args.scene);
     if (rec.provenance.threads != args.threads)

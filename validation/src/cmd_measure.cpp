@@ -38,6 +38,7 @@ void run_measure(const MeasureArgs& args) {
         if (fs::exists(p, ec)) throw std::runtime_error("output file " + p.string() + " exists; pass --force to overwrite it");
   }
   const md::FillingRecord rec = md::read_filling(args.filling);
+  md::validate_filling(rec, args.filling);
   if (rec.progress.phase != md::FillPhase::done)
     throw std::runtime_error(fmt::format("{}: the filling is incomplete ({} of {} particles dropped); finish it with "
                                          "janssen fill --resume",
@@ -59,8 +60,10 @@ void run_measure(const MeasureArgs& args) {
                                 (args.csv_dir.empty() ? "" : " --csv-dir " + args.csv_dir) + (args.force ? " --force" : "");
   out.source_filling = args.filling;
   if (!args.csv_dir.empty()) fs::create_directories(args.csv_dir);
+  require_writable_folder(args.out);
+  if (!args.csv_dir.empty()) require_writable_folder(wall_csv);
   md::write_profiles(args.out, out);
-  if (!args.csv_dir.empty()) {
+  if (!args.csv_dir.empty()) try {
     write_file_atomically(wall_csv, true, [&](std::ostream& os) {
       os << "x,side,normal,shear\n";
       for (const auto& w : out.dimensionless.wall)
@@ -71,6 +74,10 @@ void run_measure(const MeasureArgs& args) {
       os << "x,S\n";
       for (const auto& s : out.dimensionless.sections) os << format_double(s.x) << ',' << format_double(s.S) << '\n';
     });
+  } catch (...) {  // no partial output: the CSV files go with the profiles they were derived from
+    fs::remove(args.out, ec);
+    fs::remove(wall_csv, ec);
+    throw;
   }
   std::cout << fmt::format(
       "janssen measure: {} particles, R = {:.4g} m, top H = {:.4g} m ({:.3g} R), gamma = {:.6g} N/m^2, packing {:.4f}, "

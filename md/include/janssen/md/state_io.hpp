@@ -40,6 +40,12 @@ struct FillingRecord {
 // temporary is removed; an existing `path` is left untouched).
 void write_filling(const std::string& path, const FillingRecord& record);
 FillingRecord read_filling(const std::string& path);
+// The values of a record read from `path` (read_filling reads any values faithfully): valid fill and
+// material parameters, finite particle arrays and contact records, a, b, mass, inertia those of the
+// fill parameters and material. Throws std::runtime_error naming `path` and the first bad entry.
+// `janssen measure` and `janssen fill --resume` call it before building a System (a NaN position
+// reached the neighbour grid's float-to-int conversion: found by fuzz/fuzz_state_h5).
+void validate_filling(const FillingRecord& record, const std::string& path);
 
 struct ProfilesRecord {
   Measurement measurement;
