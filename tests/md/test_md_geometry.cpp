@@ -214,7 +214,8 @@ TEST_CASE("md geometry: ellipse-wall overlap from the support function matches t
   md_test::Uniform u(20261215u, 0x4D440012u);
   const int N = 4096;
   for (double e : aspects) {
-    const auto [a, b] = semi_axes_for_aspect(e);
+    const auto axes = semi_axes_for_aspect(e);
+    const double a = axes.first, b = axes.second;  // not a structured binding: C++17 lambdas cannot capture one (clang)
     for (int trial = 0; trial < 6; ++trial) {
       const double th = u.in(0, 2 * M_PI), wa = u.in(0, 2 * M_PI);
       const Wall w{std::cos(wa), std::sin(wa), u.in(-0.1, 0.1)};
