@@ -112,9 +112,11 @@ TEST_CASE("md validation: the time-step limit accounts for the rotation of ellip
   // The undamped tangential mode (alpha k, lever a) binds for a stiff enough tangential spring.
   Material stiff_t = mat;
   stiff_t.tangential_ratio = 4.0;
+  stiff_t.wall_tangential_damping = 0;
   CHECK(pair_stable_time_step(stiff_t, 0.01, 0.01) == Approx(2 / std::sqrt(4.0 * 1.8e5 * 6 / 0.01)).epsilon(1e-14));
-  CHECK(pair_stable_time_step(mat, 0.01, 0.01) == Approx(1.784e-4).epsilon(1e-3));
-  // 7e-5 s is accepted for disks but not for e = 2.25 ellipses (limit 4.21e-5 s): refused on add.
+  // Disks of the paper's material: the damped wall tangential mode binds (alpha k, 1/m_eff = 3/m).
+  CHECK(pair_stable_time_step(mat, 0.01, 0.01) == Approx(1.5184e-4).epsilon(1e-4));
+  // 7e-5 s is accepted for disks but not for e = 2.25 ellipses (limit 4.92e-5 s): refused on add.
   Options o;
   o.time_step = 7e-5;
   System ell(ShapeKind::ellipse, mat, o);
@@ -127,6 +129,6 @@ TEST_CASE("md validation: the time-step limit accounts for the rotation of ellip
   // Damped pair normal mode binds: 2/w (sqrt(1 + z^2) - z), w^2 = k / m_eff, z = nu / (2 m_eff w).
   const double inv = 2 / 0.01 + 2 * (a - b) * (a - b) / I, w = std::sqrt(1.8e5 * inv), z = 40 * inv / (2 * w);
   CHECK(pair_stable_time_step(mat, a, b) == Approx(2 / w * (std::sqrt(1 + z * z) - z)).epsilon(1e-14));
-  CHECK(ok.max_stable_time_step() == Approx(0.42 * pair_stable_time_step(mat, a, b)).epsilon(1e-14));
-  CHECK(ok.max_stable_time_step() == Approx(4.21e-5).epsilon(2e-3));
+  CHECK(ok.max_stable_time_step() == Approx(0.49 * pair_stable_time_step(mat, a, b)).epsilon(1e-14));
+  CHECK(ok.max_stable_time_step() == Approx(4.92e-5).epsilon(2e-3));
 }

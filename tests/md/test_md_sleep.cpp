@@ -215,7 +215,7 @@ TEST_CASE("silo fill: with sleeping on, particles sleep while dropping and the r
   o.seed = 7;
   o.min_drop_interval = 0.1;
   o.ke_per_particle = 1e-6;
-  o.fill_time_step = 4e-5;  // below the e = 2.25 limit 4.21e-5 s
+  o.fill_time_step = 4e-5;  // below the e = 2.25 limit 4.92e-5 s
   o.sleep = true;
   o.sleep_depth = 3.0;
   o.relax_max_time = 5.0;

@@ -1,5 +1,5 @@
 // The DEM near its stability limit: refused or stable, never silently exploding.
-//   - a time step at the engine's bound (max_time_step_fraction x contact time) fills and relaxes
+//   - a time step at the engine's bound (max_time_step_fraction x pair_stable_time_step) fills and relaxes
 //     10 ellipses with a finite kinetic energy below the energy the drops supplied;
 //   - a step 1.5x above the bound is refused by the engine (std::invalid_argument naming it);
 //   - with the check overridden (allow_unstable_time_step) a step past the velocity-Verlet limit
@@ -25,12 +25,17 @@ SiloFillOptions ten_ellipses() {
   return o;
 }
 
+// The engine's bound for these ellipses (e = 2.25, ab = 1 cm^2).
+double ellipse_bound(const Material& mat) {
+  return Options{}.max_time_step_fraction * pair_stable_time_step(mat, std::sqrt(1e-4 * 2.25), std::sqrt(1e-4 / 2.25));
+}
+
 }  // namespace
 
 TEST_CASE("DEM stability: a time step at the engine's bound fills and relaxes with bounded energy", "[md][slow]") {
   SiloFillOptions o = ten_ellipses();
   const Material mat;
-  const double bound = System(ShapeKind::ellipse, mat, Options{}).max_stable_time_step();
+  const double bound = ellipse_bound(mat);
   o.fill_time_step = bound;
   o.relax_time_step = bound;
   SiloFill f(o, mat, Options{});
@@ -46,7 +51,7 @@ TEST_CASE("DEM stability: a time step at the engine's bound fills and relaxes wi
 TEST_CASE("DEM stability: a time step 1.5x above the bound is refused naming it", "[md]") {
   SiloFillOptions o = ten_ellipses();
   const Material mat;
-  o.fill_time_step = 1.5 * System(ShapeKind::ellipse, mat, Options{}).max_stable_time_step();
+  o.fill_time_step = 1.5 * ellipse_bound(mat);
   CHECK_THROWS_AS(SiloFill(o, mat, Options{}), std::invalid_argument);
 }
 

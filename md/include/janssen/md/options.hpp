@@ -29,10 +29,11 @@ struct Options {
   int threads = 1;                       // OpenMP threads for the force loop (>= 1)
   double neighbour_skin = 0.002;         // Verlet-list skin [m]; rebuild when a particle moved skin/2
   // Stability check: refuse dt > max_time_step_fraction * pair_stable_time_step (system.hpp), the
-  // Verlet limit of the stiffest damped contact mode. 0.42 accepts 7e-5 s and refuses 1e-4 s for
-  // disks of the paper's material (limit 1.78e-4 s), matching the LAMMPS dt scan on a 2601-disk
-  // bed; for e = 2.25 ellipses it accepts up to 4.2e-5 s (at 7e-5 s their piles ring, docs/md.md).
-  double max_time_step_fraction = 0.42;
+  // Verlet limit of the stiffest damped contact mode. 0.49 keeps the disk bound of the LAMMPS dt
+  // scan on a 2601-disk bed (7.44e-5 s: 7e-5 stays quiet, 1e-4 heats; limit 1.52e-4 s); for
+  // e = 1.21, 2.25, 3.00, 4.00 it accepts up to 6.67e-5, 4.92e-5, 3.98e-5, 3.40e-5 s (at 7e-5 s
+  // e = 2.25 piles ring, docs/md.md).
+  double max_time_step_fraction = 0.49;
   bool allow_unstable_time_step = false; // true: skip the check (e.g. the paper's dt = 1e-4 phase)
   TangentialSlip tangential_slip = TangentialSlip::reset_to_cap;
   EllipseForce ellipse_force = EllipseForce::contact_normal;

@@ -53,7 +53,7 @@ struct SiloFillOptions {
 
   // Time steps: fill_time_step while dropping, relax_time_step for the final relaxation (paper 1e-4
   // then 1e-5 s; the engine refuses dt above its stability bound unless allow_unstable_time_step).
-  double fill_time_step = 4e-5;    // [s]; stable up to e = 2.25 (limit 4.21e-5 s; disks 7.48e-5 s)
+  double fill_time_step = 4e-5;    // [s]; stable up to e = 2.25 (limit 4.92e-5 s; disks 7.44e-5 s)
   double relax_time_step = 1e-5;   // [s]
   bool allow_unstable_time_step = false;
   bool keep_velocities_at_restart = true;  // false: the paper's restart, velocities set to zero

@@ -47,8 +47,9 @@ double pair_contact_time(const Material& material, double a, double b);
 // Velocity-Verlet stability limit of the stiffest contact mode of such particles [s]: the minimum of
 // 2/w (sqrt(1 + z^2) - z), z = g / 2w, over the pair normal mode (w^2 = k/m_eff, g = nu/m_eff), the
 // pair tangential mode (alpha k, undamped, lever <= a) and the same two against a wall (wall
-// tangential damper). Disks: 1.78e-4 s; e = 1.21, 2.25, 3.00, 4.00: 1.69e-4, 1.00e-4, 8.13e-5,
-// 6.94e-5 s (the damped pair normal mode binds). The engine accepts dt up to
+// tangential damper). Paper material: disks 1.52e-4 s (the damped wall tangential mode binds);
+// e = 1.21: 1.36e-4 s (same); e = 2.25, 3.00, 4.00: 1.00e-4, 8.13e-5, 6.94e-5 s (the damped pair
+// normal mode binds). The engine accepts dt up to
 // Options::max_time_step_fraction times this.
 double pair_stable_time_step(const Material& material, double a, double b);
 
