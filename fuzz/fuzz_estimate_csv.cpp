@@ -36,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto s = janssen::cli::read_section_csv(section_path);
     require(s.x.size() == s.S.size());
     for (std::size_t k = 0; k < s.size(); ++k) {
-      require(std::isfinite(s.x[k]) && s.x[k] >= 0 && std::isfinite(s.S[k]) && s.S[k] >= 0);
+      require(std::isfinite(s.x[k]) && s.x[k] >= 0 && std::isfinite(s.S[k]));  // S may be < 0 (data.hpp)
       if (k > 0) require(s.x[k] > s.x[k - 1]);
     }
   } catch (const std::runtime_error& e) {

@@ -22,7 +22,8 @@ set_tests_properties(file_errors_name_the_file_and_leave_no_output PROPERTIES LA
 # build: each input must give a result or a clean error naming the file (the target aborts otherwise).
 set(_fuzz ${PROJECT_SOURCE_DIR}/fuzz)
 set(_replay_scene corpus/scene/tiny.toml corpus/scene/tiny-disks.toml corpus/scene/minimal.toml corpus/scene/engine.toml)
-set(_replay_estimate_csv corpus/estimate_csv/wall.csv corpus/estimate_csv/section.csv corpus/estimate_csv/wall_reordered.csv)
+set(_replay_estimate_csv corpus/estimate_csv/wall.csv corpus/estimate_csv/section.csv corpus/estimate_csv/wall_reordered.csv
+    regressions/estimate_csv/negative-section-stress)
 set(_replay_moments_csv corpus/moments_csv/points.csv corpus/moments_csv/extreme.csv)
 set(_replay_state_h5 corpus/state_h5/filling_intact corpus/state_h5/profiles_intact corpus/state_h5/filling_truncated_half
     corpus/state_h5/filling_truncated_superblock corpus/state_h5/filling_superblock_byte corpus/state_h5/profiles_truncated
