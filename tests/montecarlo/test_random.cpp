@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include <boost/math/distributions/chi_squared.hpp>
@@ -90,6 +95,163 @@ TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for 
   const auto m1 = run_mlmc(p, req, ml, one), m2 = run_mlmc(p, req, ml, two);
   CHECK(identical(m1, m2));
   CHECK(m1.level_paths == m2.level_paths);
+}
+
+namespace {
+// An all-reduce (elementwise sum) among `ranks` threads that stand in for MPI processes.
+class ThreadAllReduce {
+ public:
+  explicit ThreadAllReduce(int ranks) : ranks_(ranks) {}
+  void sum(double* data, std::size_t n) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::uint64_t generation = generation_;
+    if (arrived_ == 0) buffer_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) buffer_[i] += data[i];
+    if (++arrived_ == ranks_) {
+      result_ = buffer_;
+      arrived_ = 0;
+      ++generation_;
+      done_.notify_all();
+    } else {
+      done_.wait(lock, [&] { return generation_ != generation; });
+    }
+    std::copy(result_.begin(), result_.end(), data);
+  }
+
+ private:
+  int ranks_, arrived_ = 0;
+  std::uint64_t generation_ = 0;
+  std::vector<double> buffer_, result_;
+  std::mutex mutex_;
+  std::condition_variable done_;
+};
+
+// run(options) on `ranks` cooperating threads; the result of each rank.
+template <class Run>
+std::vector<MonteCarloResult> on_ranks(int ranks, const RunOptions& base, Run run) {
+  ThreadAllReduce reduce(ranks);
+  std::vector<MonteCarloResult> out(static_cast<std::size_t>(ranks));
+  std::vector<std::thread> workers;
+  for (int r = 0; r < ranks; ++r)
+    workers.emplace_back([&, r] {
+      RunOptions o = base;
+      o.rank = r;
+      o.ranks = ranks;
+      o.sum_across_ranks = [&reduce](double* d, std::size_t n) { reduce.sum(d, n); };
+      out[static_cast<std::size_t>(r)] = run(o);
+    });
+  for (auto& w : workers) w.join();
+  return out;
+}
+
+// A solver whose path `bad` throws (the others are zero).
+class FailingSolver : public PathSolver {
+ public:
+  FailingSolver(std::vector<double> depths, std::uint64_t bad) : PathSolver("FailingSolver", std::move(depths)), bad_(bad) {}
+  std::string name() const override { return "failing"; }
+  void solve_path(PathWorkspace&, std::uint64_t, std::uint64_t path, double* out) const override {
+    if (path == bad_) throw SolverError("path " + std::to_string(path) + " failed", "TEST_FLAG", 1.0);
+    for (std::size_t j = 0; j < depths().size(); ++j) out[j] = static_cast<double>(path % 7) * depths()[j];
+  }
+
+ private:
+  std::uint64_t bad_;
+};
+}  // namespace
+
+TEST_CASE("ranks: 2 and 3 cooperating processes give estimates bit-identical to one process for every estimator",
+          "[janssen][montecarlo]") {
+  const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
+  MomentRequest req;
+  req.depths = {1, 5};
+  req.windows = {0.5};
+  req.covariance = true;
+  RunOptions one;
+  one.max_paths = 12000;  // 47 chunks: not a multiple of 2 or 3
+  one.chunk_paths = 256;
+  one.seed = 5;
+  const auto obs = req.observation_depths();
+  const JumpSeriesSolver series(p, obs);
+  const GridSolver grid(p, obs, GridOptions{0.25});
+  auto check_all = [&](const std::function<MonteCarloResult(const RunOptions&)>& run) {
+    const MonteCarloResult ref = run(one);
+    for (int ranks : {2, 3})
+      for (const MonteCarloResult& r : on_ranks(ranks, one, run)) {
+        CHECK(identical(ref, r));
+        CHECK(r.covariance[0][1].value == ref.covariance[0][1].value);
+        CHECK(r.message == ref.message);
+      }
+  };
+  check_all([&](const RunOptions& o) { return run_monte_carlo(series, req, o); });
+  check_all([&](const RunOptions& o) { return run_monte_carlo_streaming(series, req, o); });
+  check_all([&](const RunOptions& o) { return run_control_variate(series, req, o); });
+  check_all([&](const RunOptions& o) { return run_randomized_truncation(series, req, o); });
+  check_all([&](const RunOptions& o) { return run_richardson(grid, req, o); });
+  // A stopping rule: every rank must take the same decisions round after round.
+  RunOptions target = one;
+  target.max_paths = 1000000;
+  target.target_se = 2e-3;
+  target.target = TargetQuantity::variance;
+  const MonteCarloResult ref = run_control_variate(series, req, target);
+  REQUIRE(ref.reason == StopReason::target_reached);
+  for (const MonteCarloResult& r : on_ranks(2, target, [&](const RunOptions& o) { return run_control_variate(series, req, o); }))
+    CHECK(identical(ref, r));
+  MomentRequest mreq = req;
+  mreq.covariance = false;
+  MlmcOptions ml;
+  ml.target_rmse = 5e-3;
+  ml.pilot_paths = 500;
+  const MonteCarloResult m1 = run_mlmc(p, mreq, ml, target);
+  for (const MonteCarloResult& r : on_ranks(2, target, [&](const RunOptions& o) { return run_mlmc(p, mreq, ml, o); })) {
+    CHECK(identical(m1, r));
+    CHECK(r.level_paths == m1.level_paths);
+  }
+}
+
+TEST_CASE("ranks: a path that fails on one process makes every process throw, naming the failing one",
+          "[janssen][montecarlo]") {
+  MomentRequest req;
+  req.depths = {1};
+  RunOptions opt;
+  opt.max_paths = 4096;
+  opt.chunk_paths = 256;
+  // Path 300 is in chunk 1 (process 1 of 2), path 700 in chunk 2 (process 0).
+  for (const std::uint64_t bad : {300u, 700u}) {
+    const FailingSolver solver({1.0}, bad);
+    const int owner = static_cast<int>((bad / 256) % 2);
+    ThreadAllReduce reduce(2);
+    std::string what[2];
+    bool solver_error[2] = {false, false};
+    std::vector<std::thread> workers;
+    for (int r = 0; r < 2; ++r)
+      workers.emplace_back([&, r] {
+        RunOptions o = opt;
+        o.rank = r;
+        o.ranks = 2;
+        o.sum_across_ranks = [&reduce](double* d, std::size_t n) { reduce.sum(d, n); };
+        try {
+          run_monte_carlo_streaming(solver, req, o);
+        } catch (const SolverError& e) {
+          solver_error[r] = true;
+          what[r] = e.what();
+        } catch (const std::exception& e) {
+          what[r] = e.what();
+        }
+      });
+    for (auto& w : workers) w.join();
+    CHECK(solver_error[owner]);
+    CHECK(what[owner] == "path " + std::to_string(bad) + " failed");
+    CHECK_FALSE(solver_error[1 - owner]);
+    CHECK(what[1 - owner].find("failed on process " + std::to_string(owner) + " of 2") != std::string::npos);
+  }
+  RunOptions bad_rank = opt;
+  bad_rank.ranks = 2;
+  bad_rank.rank = 2;
+  bad_rank.sum_across_ranks = [](double*, std::size_t) {};
+  CHECK_THROWS_WITH(bad_rank.validate(), Catch::Contains("rank") && Catch::Contains("0..ranks - 1"));
+  RunOptions no_reduce = opt;
+  no_reduce.ranks = 2;
+  CHECK_THROWS_WITH(no_reduce.validate(), Catch::Contains("sum_across_ranks"));
 }
 
 namespace {

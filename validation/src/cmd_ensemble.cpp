@@ -124,14 +124,7 @@ void write_timings(const fs::path& out, const EnsembleArgs& a, int ranks, double
 void run_ensemble(const EnsembleArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scene base = load_scene(a.scene);
-  bool use_mpi = launched_by_mpi_launcher();
-  if (use_mpi && !built_with_mpi()) {
-    const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
-    if (size == nullptr) size = std::getenv("PMI_SIZE");
-    if (size != nullptr && std::atoi(size) > 1) MpiSession refuse(true);  // throws: every rank would run everything
-    use_mpi = false;
-  }
-  MpiSession mpi(use_mpi);
+  MpiSession mpi(mpi_wanted());
   const fs::path out(a.out);
   std::string mkdir_error;
   if (mpi.rank() == 0) {

@@ -17,6 +17,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "ensemble_mpi.hpp"
 #include "janssen/mc/cvode.hpp"
 #include "janssen/mc/estimators.hpp"
 #include "janssen/mc/grid.hpp"
@@ -70,7 +71,7 @@ std::string json_array(const std::vector<double>& v) {
 }
 
 void write_json(std::ostream& os, const SimulateArgs& a, const mc::MonteCarloResult& r,
-                const std::vector<Column>& cols, double seconds) {
+                const std::vector<Column>& cols, double seconds, int ranks) {
   os << "{\n  \"depths\": " << json_array(r.depths) << ",\n";
   for (const Column& c : cols) {
     os << "  \"" << c.name << "\": " << json_array(c.value) << ",\n";
@@ -82,6 +83,7 @@ void write_json(std::ostream& os, const SimulateArgs& a, const mc::MonteCarloRes
   os << "  \"solver\": \"" << r.solver << "\",\n";
   os << "  \"seed\": " << a.seed << ",\n";
   os << "  \"threads\": " << a.threads << ",\n";
+  os << "  \"ranks\": " << ranks << ",\n";
   os << "  \"seconds\": " << format_double(seconds) << ",\n";
   os << "  \"stop_reason\": \"" << mc::to_string(r.reason) << "\"\n}\n";
 }
@@ -95,9 +97,9 @@ void write_csv(std::ostream& os, const mc::MonteCarloResult& r, const std::vecto
 }
 
 // HDF5: one dataset per array (/depths, /mean, /mean_se, /mean_closed_form, ...) and attributes
-// paths, seed, threads, seconds, solver. Written to a temporary file renamed on success.
+// paths, seed, threads, ranks, seconds, solver. Written to a temporary file renamed on success.
 void write_h5(const std::filesystem::path& path, bool force, const SimulateArgs& a, const mc::MonteCarloResult& r,
-              const std::vector<Column>& cols, double seconds) {
+              const std::vector<Column>& cols, double seconds, int ranks) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!force && fs::exists(path, ec))
@@ -130,6 +132,7 @@ void write_h5(const std::filesystem::path& path, bool force, const SimulateArgs&
   attribute("paths", static_cast<double>(r.paths));
   attribute("seed", static_cast<double>(a.seed));
   attribute("threads", a.threads);
+  attribute("ranks", ranks);
   attribute("seconds", seconds);
   attribute("h", a.h);
   {
@@ -189,6 +192,17 @@ void run_simulate(const SimulateArgs& a) {
   const std::string ext = a.out.empty() ? "" : std::filesystem::path(a.out).extension().string();
   if (!a.out.empty() && ext != ".csv" && ext != ".h5")
     throw std::invalid_argument("--out: file " + a.out + " has extension '" + ext + "': expected .csv or .h5");
+  for (const std::string* f : {&a.out, &a.json}) {  // before the run, not after it
+    std::error_code ec;
+    if (!f->empty() && !a.force && std::filesystem::exists(*f, ec))
+      throw std::runtime_error("output file " + *f + " exists; pass --force to overwrite it");
+  }
+
+  // Under mpirun every rank runs this with the same arguments; rank r simulates chunks r, r + P, ...
+  // and the chunk statistics are summed over the ranks (RunOptions::ranks): every rank gets the
+  // same, bit-identical result, and rank 0 prints and writes it.
+  const MpiSession mpi(mpi_wanted());
+  const bool lead = mpi.rank() == 0;
 
   mc::MomentRequest req;
   req.depths = a.depths;
@@ -199,6 +213,9 @@ void run_simulate(const SimulateArgs& a) {
   ro.max_paths = a.paths > 0 ? a.paths : a.max_paths;
   ro.target_se = a.target_se;
   ro.target = a.target == "var" ? mc::TargetQuantity::variance : mc::TargetQuantity::mean;
+  ro.rank = mpi.rank();
+  ro.ranks = mpi.size();
+  if (ro.ranks > 1) ro.sum_across_ranks = [&mpi](double* data, std::size_t n) { mpi.sum(data, n); };
   const std::vector<double> obs = req.observation_depths();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -208,8 +225,9 @@ void run_simulate(const SimulateArgs& a) {
     o.bias_tolerance = a.bias_tolerance > 0 ? a.bias_tolerance : series_bias_tolerance(a, p);
     o.control_fraction = a.control_fraction;
     const mc::JumpSeriesSolver series(p, obs, o);
-    fmt::print("series: relative bias tolerance {:.3g}, {:.4g} jumps per unit depth (ell = {:.4g})\n",
-               o.bias_tolerance, series.jump_rate(), series.log_inverse_truncation());
+    if (lead)
+      fmt::print("series: relative bias tolerance {:.3g}, {:.4g} jumps per unit depth (ell = {:.4g})\n",
+                 o.bias_tolerance, series.jump_rate(), series.log_inverse_truncation());
     if (a.estimator == "control")
       r = mc::run_control_variate(series, req, ro);
     else if (a.estimator == "randomized")
@@ -231,6 +249,7 @@ void run_simulate(const SimulateArgs& a) {
     r = mc::run_monte_carlo_streaming(mc::CvodeSolver(p, obs, co), req, ro);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!lead) return;
   const std::vector<Column> cols = columns(r, p, a.h);
 
   fmt::print("janssen simulate: solver {}, kappa {}, intensity {}, lambda {}, h {}\n", r.solver, a.kappa,
@@ -240,7 +259,11 @@ void run_simulate(const SimulateArgs& a) {
     for (const Column& c : cols)
       fmt::print("{:>10.6g} {:>8} {:>14.8g} {:>11.4g} {:>14.8g} {:>8.2f}\n", r.depths[j], c.name, c.value[j],
                  c.se[j], c.closed[j], c.se[j] > 0 ? (c.value[j] - c.closed[j]) / c.se[j] : 0.0);
-  fmt::print("paths {}, wall time {:.3f} s, {} thread(s), seed {}\n", r.paths, seconds, a.threads, a.seed);
+  if (mpi.size() > 1)
+    fmt::print("paths {}, wall time {:.3f} s, {} thread(s) on each of {} MPI ranks, seed {}\n", r.paths, seconds,
+               a.threads, mpi.size(), a.seed);
+  else
+    fmt::print("paths {}, wall time {:.3f} s, {} thread(s), seed {}\n", r.paths, seconds, a.threads, a.seed);
   if (!r.level_paths.empty()) {
     std::string lv;
     for (auto n : r.level_paths) lv += " " + std::to_string(n);
@@ -249,9 +272,9 @@ void run_simulate(const SimulateArgs& a) {
   fmt::print("stop: {} ({})\n", mc::to_string(r.reason), r.message);
 
   if (!a.json.empty())
-    write_file_atomically(a.json, a.force, [&](std::ostream& os) { write_json(os, a, r, cols, seconds); });
+    write_file_atomically(a.json, a.force, [&](std::ostream& os) { write_json(os, a, r, cols, seconds, mpi.size()); });
   if (ext == ".csv") write_file_atomically(a.out, a.force, [&](std::ostream& os) { write_csv(os, r, cols); });
-  if (ext == ".h5") write_h5(a.out, a.force, a, r, cols, seconds);
+  if (ext == ".h5") write_h5(a.out, a.force, a, r, cols, seconds, mpi.size());
 }
 
 }  // namespace
@@ -283,7 +306,7 @@ void register_simulate(CLI::App& app) {
                   "series control variate: truncation level of the control as a fraction of the series' level")
       ->capture_default_str()->check(CLI::Range(1e-3, 0.999));
   sub->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  sub->add_option("--threads", args->threads, "OpenMP threads")->capture_default_str();
+  sub->add_option("--threads", args->threads, "OpenMP threads (per MPI rank under mpirun)")->capture_default_str();
   sub->add_option("--out", args->out, "write the table to file.csv or file.h5");
   sub->add_option("--json", args->json, "write the estimates as one JSON object");
   sub->add_flag("--force", args->force, "overwrite existing output files");

@@ -1,6 +1,8 @@
 #include "ensemble_mpi.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <string>
 #include <stdexcept>
 
 #ifdef JANSSEN_HAVE_MPI
@@ -15,6 +17,15 @@ namespace janssen::cli {
 bool launched_by_mpi_launcher() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
     if (std::getenv(v) != nullptr) return true;
+  return false;
+}
+
+bool mpi_wanted() {
+  if (!launched_by_mpi_launcher()) return false;
+  if (built_with_mpi()) return true;
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  if (size == nullptr) size = std::getenv("PMI_SIZE");
+  if (size != nullptr && std::atoi(size) > 1) MpiSession refuse(true);  // throws
   return false;
 }
 
@@ -46,6 +57,16 @@ long long MpiSession::sum(long long value) const {
   return total;
 }
 
+void MpiSession::sum(double* data, std::size_t n) const {
+  if (!active_) return;
+  constexpr std::size_t kPiece = std::size_t(1) << 26;
+  for (std::size_t done = 0; done < n; done += kPiece) {
+    const int count = static_cast<int>(std::min(kPiece, n - done));
+    if (MPI_Allreduce(MPI_IN_PLACE, data + done, count, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD) != MPI_SUCCESS)
+      throw std::runtime_error("MPI_Allreduce (sum of " + std::to_string(count) + " doubles) failed");
+  }
+}
+
 double MpiSession::max(double value) const {
   if (!active_) return value;
   double m = 0;
@@ -74,6 +95,7 @@ MpiSession::MpiSession(bool use_mpi) {
 }
 MpiSession::~MpiSession() = default;
 long long MpiSession::sum(long long value) const { return value; }
+void MpiSession::sum(double*, std::size_t) const {}
 double MpiSession::max(double value) const { return value; }
 std::string MpiSession::library_version() const { return "no MPI"; }
 

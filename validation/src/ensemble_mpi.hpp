@@ -1,6 +1,6 @@
 #pragma once
-// The only MPI code of the project (docs/ensemble.md): an RAII session for `janssen ensemble` under
-// mpirun. Built without MPI (JANSSEN_WITH_MPI=OFF or MPI not found) it is a one-rank session.
+// The only MPI code of the project (docs/ensemble.md): an RAII session for `janssen ensemble` and
+// `janssen simulate` under mpirun. Built without MPI (JANSSEN_WITH_MPI=OFF or MPI not found) it is a one-rank session.
 #include <string>
 
 namespace janssen::cli {
@@ -11,6 +11,11 @@ bool launched_by_mpi_launcher();
 
 // Whether this executable was built with MPI.
 bool built_with_mpi();
+
+// Whether to start an MpiSession: launched by an MPI launcher and built with MPI. Throws
+// std::runtime_error when a launcher started more than one rank of a build without MPI (every
+// rank would do all the work); one rank of such a build runs as a plain process.
+bool mpi_wanted();
 
 class MpiSession {
  public:
@@ -26,6 +31,9 @@ class MpiSession {
   bool active() const { return active_; }
   // Sum of `value` over the ranks, returned on every rank (a barrier as well).
   long long sum(long long value) const;
+  // data[0..n) replaced by its elementwise sum over the ranks, on every rank (MPI_Allreduce in
+  // place, in pieces of at most 2^26 values).
+  void sum(double* data, std::size_t n) const;
   // Largest `value` over the ranks, on every rank.
   double max(double value) const;
   // "Open MPI v4.1.4, ..." or "no MPI".

@@ -49,6 +49,11 @@ void RunOptions::validate() const {
   if (max_paths < 2) check::fail(fn, "max_paths", static_cast<double>(max_paths), "an integer >= 2");
   check::nonnegative(fn, "target_se", target_se);
   if (chunk_paths < 1) check::fail(fn, "chunk_paths", 0, "an integer >= 1");
+  if (ranks < 1) check::fail(fn, "ranks", ranks, "an integer >= 1");
+  if (rank < 0 || rank >= ranks) check::fail(fn, "rank", rank, "an integer in 0..ranks - 1");
+  if (ranks > 1 && !sum_across_ranks)
+    throw std::invalid_argument(std::string(fn) + ": field sum_across_ranks is empty with ranks = " +
+                                std::to_string(ranks) + ": expected an all-reduce (sum) over the processes");
 }
 
 void MlmcOptions::validate() const {
@@ -64,8 +69,10 @@ void MlmcOptions::validate() const {
 
 namespace {
 
-// Runs body(path, row) for paths [begin, end) in chunks over `threads` OpenMP threads; the first
-// exception (lowest chunk) is rethrown after the loop.
+// Runs body(chunk_begin, chunk_end, thread) for this process's chunks of paths [begin, end)
+// (chunk c when c % ranks == rank) over `threads` OpenMP threads. The first exception (lowest
+// chunk over all processes) is rethrown after the loop; with several processes every process
+// learns of it through one all-reduce, so none is left waiting in a later one.
 void for_paths(std::uint64_t begin, std::uint64_t end, const RunOptions& opt,
                const std::function<void(std::uint64_t chunk_begin, std::uint64_t chunk_end, int thread)>& body) {
   const std::uint64_t chunk = opt.chunk_paths;
@@ -75,6 +82,7 @@ void for_paths(std::uint64_t begin, std::uint64_t end, const RunOptions& opt,
   std::mutex mutex;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(opt.threads)
   for (std::int64_t c = 0; c < n_chunks; ++c) {
+    if (c % opt.ranks != opt.rank) continue;
     const std::uint64_t b = begin + static_cast<std::uint64_t>(c) * chunk;
     const std::uint64_t e = std::min(end, b + chunk);
     try {
@@ -87,7 +95,31 @@ void for_paths(std::uint64_t begin, std::uint64_t end, const RunOptions& opt,
       }
     }
   }
+  if (opt.ranks > 1) {
+    // failed[r] = 1 + the lowest failed chunk of process r, 0 when none failed.
+    std::vector<double> failed(static_cast<std::size_t>(opt.ranks), 0.0);
+    if (error) failed[static_cast<std::size_t>(opt.rank)] = static_cast<double>(error_chunk) + 1;
+    opt.sum_across_ranks(failed.data(), failed.size());
+    int first = -1;
+    for (int r = 0; r < opt.ranks; ++r) {
+      const double f = failed[static_cast<std::size_t>(r)];
+      if (f > 0 && (first < 0 || f < failed[static_cast<std::size_t>(first)])) first = r;
+    }
+    if (first >= 0 && first != opt.rank)
+      throw std::runtime_error("janssen::mc: paths " +
+                               std::to_string(begin + static_cast<std::uint64_t>(failed[static_cast<std::size_t>(first)] - 1) * chunk) +
+                               "... failed on process " + std::to_string(first) + " of " +
+                               std::to_string(opt.ranks) + " (its error message says why)");
+  }
   if (error) std::rethrow_exception(error);
+}
+
+// After for_paths wrote rows [begin, end) (row_width doubles per path, rows of other processes'
+// chunks left at 0): every process gets every row (one summand is the row, the others +0.0).
+void share_rows(const RunOptions& opt, std::vector<double>& data, std::uint64_t begin, std::uint64_t end,
+                std::size_t row_width) {
+  if (opt.ranks <= 1 || end <= begin) return;
+  opt.sum_across_ranks(data.data() + begin * row_width, static_cast<std::size_t>(end - begin) * row_width);
 }
 
 // Paths of the next round: the SE falls like N^-1/2, so aim at N (se / target)^2 with a 10 %
@@ -98,6 +130,19 @@ std::uint64_t next_round(std::uint64_t done, double se, const RunOptions& opt) {
   const double extra = std::ceil(need - static_cast<double>(done));
   if (extra >= static_cast<double>(done)) return done;
   return std::max<std::uint64_t>(opt.chunk_paths, static_cast<std::uint64_t>(extra));
+}
+
+// One line: why a run of `done` paths stopped (largest SE `se` of the target quantity).
+std::string stop_message(const RunOptions& opt, StopReason reason, double se, std::uint64_t done) {
+  const char* what = opt.target == TargetQuantity::mean ? "mean" : "variance";
+  if (reason == StopReason::target_reached)
+    return "target reached: largest " + std::string(opt.target_relative ? "relative " : "") + "SE of the " + what +
+           " " + check::format_value(se) + " <= " + check::format_value(opt.target_se) + " after " +
+           std::to_string(done) + " paths";
+  if (opt.target_se > 0)
+    return "path budget of " + std::to_string(opt.max_paths) + " exhausted; largest SE of the " + what + " " +
+           check::format_value(se) + " > target " + check::format_value(opt.target_se);
+  return "fixed path budget of " + std::to_string(opt.max_paths) + " paths done";
 }
 
 struct Stat {
@@ -311,6 +356,8 @@ MonteCarloResult run_rounds(const PathSolver& solver, const MomentRequest& req, 
     s.fine.resize(end * s.n_obs);
     if (richardson) s.coarse.resize(end * s.n_obs);
     simulate(done, end, s);
+    share_rows(opt, s.fine, done, end, s.n_obs);
+    if (richardson) share_rows(opt, s.coarse, done, end, s.n_obs);
     done = end;
     if (opt.target_se > 0) {
       se = target_se(s, ix, opt, richardson);
@@ -325,16 +372,7 @@ MonteCarloResult run_rounds(const PathSolver& solver, const MomentRequest& req, 
   MonteCarloResult r = summarize(s, ix, req, richardson);
   r.solver = solver.name() + (richardson ? "+richardson" : "");
   r.reason = reason;
-  const char* what = opt.target == TargetQuantity::mean ? "mean" : "variance";
-  if (reason == StopReason::target_reached)
-    r.message = "target reached: largest " + std::string(opt.target_relative ? "relative " : "") + "SE of the " +
-                what + " " + check::format_value(se) + " <= " + check::format_value(opt.target_se) + " after " +
-                std::to_string(done) + " paths";
-  else if (opt.target_se > 0)
-    r.message = "path budget of " + std::to_string(opt.max_paths) + " exhausted; largest SE of the " + what + " " +
-                check::format_value(se) + " > target " + check::format_value(opt.target_se);
-  else
-    r.message = "fixed path budget of " + std::to_string(opt.max_paths) + " paths done";
+  r.message = stop_message(opt, reason, se, done);
   return r;
 }
 
@@ -451,6 +489,8 @@ MonteCarloResult run_mlmc(const NoiseParameters& params, const MomentRequest& re
         }
       }
     });
+    share_rows(opt, lv.s.fine, done, n, lv.s.n_obs);
+    if (l > 0) share_rows(opt, lv.s.coarse, done, n, lv.s.n_obs);
   };
   auto total_paths = [&]() {
     std::uint64_t t = 0;
@@ -832,6 +872,24 @@ MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest&
         acc.add(v, pairs, delta);
       }
     });
+    if (opt.ranks > 1) {  // every process gets every chunk's accumulator: (n, mean, comoment) rows
+      const std::size_t width = 1 + lay.dim() + pairs.size();
+      std::vector<double> rows(parts.size() * width, 0.0);
+      for (std::size_t c = 0; c < parts.size(); ++c) {
+        if (static_cast<int>(c % static_cast<std::size_t>(opt.ranks)) != opt.rank) continue;
+        double* row = &rows[c * width];
+        row[0] = parts[c].n;
+        std::copy(parts[c].mean.begin(), parts[c].mean.end(), row + 1);
+        std::copy(parts[c].comoment.begin(), parts[c].comoment.end(), row + 1 + lay.dim());
+      }
+      share_rows(opt, rows, 0, parts.size(), width);
+      for (std::size_t c = 0; c < parts.size(); ++c) {
+        const double* row = &rows[c * width];
+        parts[c].n = row[0];
+        std::copy(row + 1, row + 1 + lay.dim(), parts[c].mean.begin());
+        std::copy(row + 1 + lay.dim(), row + width, parts[c].comoment.begin());
+      }
+    }
     for (const Accumulator& part : parts) total.merge(part, pairs);
     done = end;
     if (opt.target_se > 0) {
@@ -852,16 +910,7 @@ MonteCarloResult run_second_order(const PathSolver& solver, const MomentRequest&
   }
   MonteCarloResult r = results();
   r.reason = reason;
-  const char* what = opt.target == TargetQuantity::mean ? "mean" : "variance";
-  if (reason == StopReason::target_reached)
-    r.message = "target reached: largest " + std::string(opt.target_relative ? "relative " : "") + "SE of the " +
-                what + " " + check::format_value(se) + " <= " + check::format_value(opt.target_se) + " after " +
-                std::to_string(done) + " paths";
-  else if (opt.target_se > 0)
-    r.message = "path budget of " + std::to_string(opt.max_paths) + " exhausted; largest SE of the " + what + " " +
-                check::format_value(se) + " > target " + check::format_value(opt.target_se);
-  else
-    r.message = "fixed path budget of " + std::to_string(opt.max_paths) + " paths done";
+  r.message = stop_message(opt, reason, se, done);
   return r;
 }
 
@@ -938,12 +987,12 @@ MonteCarloResult run_randomized_truncation(const JumpSeriesSolver& solver, const
                               b[k] = rows[b_pairs[k].first] * rows[b_pairs[k].second];
                             for (int l = 1; l <= N; ++l) {
                               const double* f = &rows[static_cast<std::size_t>(l) * nz];
-                              const double* c = f - nz;
+                              const double* g = f - nz;  // level l - 1
                               const double w = weight[static_cast<std::size_t>(l)];
-                              for (std::size_t i = 0; i < nz; ++i) a[i] += (f[i] - c[i]) * w;
+                              for (std::size_t i = 0; i < nz; ++i) a[i] += (f[i] - g[i]) * w;
                               for (std::size_t k = 0; k < b_pairs.size(); ++k) {
                                 const auto [i, j] = b_pairs[k];
-                                b[k] += (f[i] * f[j] - c[i] * c[j]) * w;
+                                b[k] += (f[i] * f[j] - g[i] * g[j]) * w;
                               }
                             }
                           });

@@ -176,6 +176,26 @@ class JumpStream {
   int i_ = 0;
 };
 
+// One path from S(0) = 0 through the depths z: drift c between jumps, S *= keep at a jump; out[j] =
+// S(z[j]). after_jump(jumps, x) runs at each jump (depth x), at_depth(j, z[j]) at each depth.
+template <class AfterJump, class AtDepth>
+inline void walk_path(JumpStream& jumps, const std::vector<double>& z, double c, double* out, AfterJump after_jump,
+                      AtDepth at_depth) {
+  double S = 0, x = 0;
+  for (std::size_t j = 0; j < z.size(); ++j) {
+    while (jumps.pos() <= z[j]) {
+      S = advance(S, jumps.pos() - x, c) * jumps.keep();
+      x = jumps.pos();
+      after_jump(jumps, x);
+      jumps.next();
+    }
+    S = advance(S, z[j] - x, c);
+    x = z[j];
+    out[j] = S;
+    at_depth(j, x);
+  }
+}
+
 }  // namespace
 
 void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint64_t path, double* out) const {
@@ -192,22 +212,13 @@ void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint6
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
   JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda());
-  for (std::size_t j = 0; j < z.size(); ++j) {
-    while (jumps.pos() <= z[j]) {
-      S = advance(S, jumps.pos() - x, c) * jumps.keep();
-      x = jumps.pos();
-      jumps.next();
-    }
-    S = advance(S, z[j] - x, c);
-    x = z[j];
-    out[j] = S;
-  }
+  walk_path(jumps, z, c, out, [](const JumpStream&, double) {}, [](std::size_t, double) {});
 }
 
 void JumpSeriesSolver::solve_path_control(std::uint64_t seed, std::uint64_t path, double* out, double* control) const {
   const std::vector<double>& z = depths();
   const double c = drift_, cc = drift_c_, f = options_.control_fraction;
-  double S = 0, x = 0, Sc = 0, xc = 0;
+  double Sc = 0, xc = 0;
   if (rho_ == 0) {
     PathWorkspace ws;
     solve_path(ws, seed, path, out);
@@ -216,23 +227,19 @@ void JumpSeriesSolver::solve_path_control(std::uint64_t seed, std::uint64_t path
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
   JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda());
-  for (std::size_t j = 0; j < z.size(); ++j) {
-    while (jumps.pos() <= z[j]) {
-      S = advance(S, jumps.pos() - x, c) * jumps.keep();
-      x = jumps.pos();
-      if (jumps.w() < f) {  // a jump of the control process too
-        Sc = advance(Sc, x - xc, cc) * jumps.keep();
+  walk_path(
+      jumps, z, c, out,
+      [&](const JumpStream& jump, double x) {
+        if (jump.w() < f) {  // a jump of the control process too
+          Sc = advance(Sc, x - xc, cc) * jump.keep();
+          xc = x;
+        }
+      },
+      [&](std::size_t j, double x) {
+        Sc = advance(Sc, x - xc, cc);
         xc = x;
-      }
-      jumps.next();
-    }
-    S = advance(S, z[j] - x, c);
-    x = z[j];
-    Sc = advance(Sc, z[j] - xc, cc);
-    xc = z[j];
-    out[j] = S;
-    control[j] = Sc;
-  }
+        control[j] = Sc;
+      });
 }
 
 int JumpSeriesSolver::solve_path_levels(std::uint64_t seed, std::uint64_t path, double* rows) const {

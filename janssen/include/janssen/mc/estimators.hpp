@@ -1,8 +1,9 @@
 #pragma once
 // Ensemble estimators with standard errors, a stopping rule, Richardson extrapolation and
-// multilevel Monte Carlo. Paths are simulated in chunks of `chunk_paths` (OpenMP over chunks);
-// every sample is stored by path index and statistics are formed serially in path order, so a
-// run gives bit-identical results for any thread count.
+// multilevel Monte Carlo. Paths are simulated in chunks of `chunk_paths` (OpenMP over chunks,
+// optionally spread over processes: RunOptions::ranks); every sample is stored by path index and
+// statistics are formed serially in path order, so a run gives bit-identical results for any
+// thread and process count.
 //
 // Estimators over N paths (x_i = S_i(x), w_i = M_h,i(x) = 1 - (S_i(x+h) - S_i(x))/h):
 //   mean  m = (1/N) sum x_i;                         var   s2 = sum (x_i - m)^2 / (N - 1);
@@ -15,6 +16,7 @@
 // Quantiles: order statistic x_(ceil(N p)); distribution-free interval from the ranks
 // N p -+ z sqrt(N p (1 - p)), z the normal quantile of (1 + confidence)/2.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -67,6 +69,15 @@ struct RunOptions {
   bool target_relative = false;
   TargetQuantity target = TargetQuantity::mean;
   std::uint64_t chunk_paths = 1024;    // paths per work item (>= 1)
+  // Cooperating processes (e.g. MPI ranks; the library has no MPI dependency): every process runs
+  // the same call with the same options except `rank`; process `rank` simulates the chunks
+  // c = rank, rank + ranks, ... of every round, and `sum_across_ranks(data, n)` must replace
+  // data[0..n) by its elementwise sum over all processes (an all-reduce, called collectively and
+  // in the same order by every process). Each shared value comes from exactly one process (the
+  // others add +0.0), so every process ends with the same result, bit-identical to ranks = 1.
+  // A path that throws on one process makes every process throw.
+  int rank = 0, ranks = 1;                                    // 0 <= rank < ranks
+  std::function<void(double* data, std::size_t n)> sum_across_ranks;  // required when ranks > 1
   void validate() const;
 };
 
