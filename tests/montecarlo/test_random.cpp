@@ -55,18 +55,28 @@ bool identical(const MonteCarloResult& a, const MonteCarloResult& b) {
   return a.paths == b.paths && same(a.mean, b.mean) && same(a.variance, b.variance) &&
          same(a.window_mean[0], b.window_mean[0]) && same(a.window_variance[0], b.window_variance[0]);
 }
+// The paper point (e = 1.21) and depths 1, 5 with the window h = 0.5.
+const NoiseParameters kPaperPoint = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
+MomentRequest depths_1_5_window() {
+  MomentRequest req;
+  req.depths = {1, 5};
+  req.windows = {0.5};
+  return req;
+}
+RunOptions chunked(std::uint64_t paths, std::uint64_t seed) {
+  RunOptions o;
+  o.max_paths = paths;
+  o.chunk_paths = 256;
+  o.seed = seed;
+  return o;
+}
 }  // namespace
 
 TEST_CASE("streams: 1-thread and 2-thread runs give bit-identical estimates for every solver",
           "[janssen][montecarlo]") {
-  const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
-  MomentRequest req;
-  req.depths = {1, 5};
-  req.windows = {0.5};
-  RunOptions one;
-  one.max_paths = 20000;
-  one.chunk_paths = 256;
-  one.seed = 11;
+  const auto& p = kPaperPoint;
+  const MomentRequest req = depths_1_5_window();
+  RunOptions one = chunked(20000, 11);
   RunOptions two = one;
   two.threads = 2;
   const auto obs = req.observation_depths();
@@ -161,15 +171,10 @@ class FailingSolver : public PathSolver {
 
 TEST_CASE("ranks: 2 and 3 cooperating processes give estimates bit-identical to one process for every estimator",
           "[janssen][montecarlo]") {
-  const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
-  MomentRequest req;
-  req.depths = {1, 5};
-  req.windows = {0.5};
+  const auto& p = kPaperPoint;
+  MomentRequest req = depths_1_5_window();
   req.covariance = true;
-  RunOptions one;
-  one.max_paths = 12000;  // 47 chunks: not a multiple of 2 or 3
-  one.chunk_paths = 256;
-  one.seed = 5;
+  const RunOptions one = chunked(12000, 5);  // 47 chunks: not a multiple of 2 or 3
   const auto obs = req.observation_depths();
   const JumpSeriesSolver series(p, obs);
   const GridSolver grid(p, obs, GridOptions{0.25});
