@@ -331,11 +331,10 @@ struct System::Impl {
     pair_touch[k] = 1;
   }
 
-  // Sum of the forces on particle q in canonical order: pairs with partners below q (ascending),
-  // pairs with partners above q (ascending), gravity, walls by id.
-  template <class S>
-  void particle_forces(std::size_t q, double dt, double* wall_spring_q, double& fx_out, double& fy_out,
-                       double& t_out) {
+  // Stored pair forces on q plus gravity, the first part of the canonical order: pairs with
+  // partners below q (ascending), pairs with partners above q (ascending), then -m g along y.
+  JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces(std::size_t q, double& fx_out, double& fy_out,
+                                                   double& t_out) const {
     double fx = 0, fy = 0, t = 0;
     for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1]; ++r) {
       const PairForce& f = pair_force[rev_pair[r]];
@@ -350,6 +349,18 @@ struct System::Impl {
       t += f.ti;
     }
     fy -= p.mass[q] * material.gravity;
+    fx_out = fx;
+    fy_out = fy;
+    t_out = t;
+  }
+
+  // Sum of the forces on particle q in canonical order: pairs with partners below q (ascending),
+  // pairs with partners above q (ascending), gravity, walls by id.
+  template <class S>
+  void particle_forces(std::size_t q, double dt, double* wall_spring_q, double& fx_out, double& fy_out,
+                       double& t_out) {
+    double fx, fy, t;
+    gather_pair_forces(q, fx, fy, t);
     const std::size_t nw = walls.size();
     for (std::size_t w = 0; w < nw; ++w) {
       const std::size_t slot = q * nw + w;
@@ -384,20 +395,8 @@ struct System::Impl {
   // Net force on q from the stored pair forces (fresh or frozen), gravity and the wall views, in
   // particle_forces' order.
   void stored_force(std::size_t q, double& fx_out, double& fy_out, double& t_out) const {
-    double fx = 0, fy = 0, t = 0;
-    for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1]; ++r) {
-      const PairForce& f = pair_force[rev_pair[r]];
-      fx -= f.fx;
-      fy -= f.fy;
-      t += f.tj;
-    }
-    for (std::uint32_t k = start[q]; k < start[q + 1]; ++k) {
-      const PairForce& f = pair_force[k];
-      fx += f.fx;
-      fy += f.fy;
-      t += f.ti;
-    }
-    fy -= p.mass[q] * material.gravity;
+    double fx, fy, t;
+    gather_pair_forces(q, fx, fy, t);
     const std::size_t nw = walls.size();
     for (std::size_t w = 0; w < nw; ++w) {
       const std::size_t slot = q * nw + w;
