@@ -123,15 +123,14 @@ struct SiloFill::Impl {
   }
 
   // Energy guard: no particle can hold more than its potential energy at the release height plus
-  // the release energy, E_i <= m_i g H + m_i v_r^2 + I_i w_r^2 / 2 with H = highest point + (gap + 1) a
-  // (v_r, w_r: release_speed, release_spin). A total kinetic energy above 10 sum_i E_i, or not
-  // finite, means the integration is injecting energy: std::runtime_error naming the time step.
+  // the release energy, E_i <= m_i g H + m_i v_r^2 + I_i w_r^2 / 2 with H = top() + (gap + 1) a, a
+  // above the centre height top() + gap a at which drop() releases (v_r, w_r: release_speed,
+  // release_spin). A total kinetic energy above 10 sum_i E_i, or not finite, means the integration
+  // is injecting energy: std::runtime_error naming the time step.
   void check_energy(double total, double dt) const {
     const Particles& p = sys.particles();
     const double g = sys.material().gravity;
-    double highest = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) highest = std::max(highest, p.y[i] + std::max(p.a[i], p.b[i]));
-    const double height = highest + (opt.release_gap + 1) * a;
+    const double height = top() + (opt.release_gap + 1) * a;
     double bound = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       bound += p.mass[i] * g * height + p.mass[i] * opt.release_speed * opt.release_speed +
