@@ -7,6 +7,8 @@
 #include <functional>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
+#include <vector>
 
 #include <unistd.h>
 
@@ -139,6 +141,81 @@ const MaterialField material_fields[] = {{"normal_stiffness", &Material::normal_
                                          {"mass", &Material::mass},
                                          {"gravity", &Material::gravity}};
 
+// Vectors of records stored as one dataset per field: (dataset name, member) tables keep writer and
+// reader in step. Stored element type of a member: enums as their underlying type, std::size_t as
+// int64, others as they are.
+template <class M, bool = std::is_enum_v<M>>
+struct Stored {
+  using type = std::conditional_t<std::is_same_v<M, std::size_t>, std::int64_t, M>;
+};
+template <class M>
+struct Stored<M, true> {
+  using type = std::underlying_type_t<M>;
+};
+template <class M>
+using stored_t = typename Stored<M>::type;
+template <class R, class M>
+struct RecordField {
+  const char* name;
+  M R::*member;
+};
+
+template <class R, class M>
+void write_field(h5::File& f, const std::string& group, const std::vector<R>& rows, const RecordField<R, M>& field) {
+  std::vector<stored_t<M>> v(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) v[k] = static_cast<stored_t<M>>(rows[k].*(field.member));
+  f.write(group + field.name, v);
+}
+
+template <class T>
+std::vector<T> read_dataset(const h5::File& f, const std::string& name) {
+  if constexpr (std::is_same_v<T, double>) return f.read_doubles(name);
+  else if constexpr (std::is_same_v<T, std::uint32_t>) return f.read_u32(name);
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return f.read_u8(name);
+  else return f.read_i64(name);
+}
+
+// Reads fields of `group` into rows[k].*member. rows takes the length of the first dataset read
+// unless sized before (e.g. from a count attribute); a dataset of another length leaves rows as
+// they are and sets mismatch, for the caller to report once all datasets are read.
+template <class R>
+struct FieldReader {
+  const h5::File& f;
+  std::string group;
+  std::vector<R>& rows;
+  bool sized;
+  bool mismatch = false;
+
+  template <class M>
+  void operator()(const RecordField<R, M>& field) {
+    const auto v = read_dataset<stored_t<M>>(f, group + field.name);
+    if (!sized) rows.resize(v.size()), sized = true;
+    if (v.size() != rows.size()) {
+      mismatch = true;
+      return;
+    }
+    for (std::size_t k = 0; k < rows.size(); ++k) rows[k].*(field.member) = static_cast<M>(v[k]);
+  }
+};
+
+// Contact records in /state/contacts, in file order (kind, i, j, then the doubles).
+const RecordField<ContactHistory, ContactKind> contact_kind = {"kind", &ContactHistory::kind};
+const RecordField<ContactHistory, std::uint32_t> contact_indices[] = {{"i", &ContactHistory::i},
+                                                                      {"j", &ContactHistory::j}};
+const RecordField<ContactHistory, double> contact_doubles[] = {
+    {"tangential_displacement", &ContactHistory::tangential_displacement}, {"lambda", &ContactHistory::lambda}};
+// Profiles: /sections, /love_weber (the doubles, then particles), /dimensionless/sections.
+const RecordField<Section, double> section_fields[] = {
+    {"height", &Section::height}, {"depth", &Section::depth}, {"sigma_v", &Section::sigma_v}};
+const RecordField<LoveWeberSlab, double> slab_doubles[] = {{"y_lo", &LoveWeberSlab::y_lo},
+                                                           {"y_hi", &LoveWeberSlab::y_hi},
+                                                           {"depth_mid", &LoveWeberSlab::depth_mid},
+                                                           {"sigma_cut_mean", &LoveWeberSlab::sigma_cut_mean},
+                                                           {"sigma_love_weber", &LoveWeberSlab::sigma_love_weber}};
+const RecordField<LoveWeberSlab, std::size_t> slab_particles = {"particles", &LoveWeberSlab::particles};
+const RecordField<DimensionlessSection, double> dimensionless_section_fields[] = {{"x", &DimensionlessSection::x},
+                                                                                 {"S", &DimensionlessSection::S}};
+
 }  // namespace
 
 void write_filling(const std::string& path, const FillingRecord& r) {
@@ -177,24 +254,11 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     sleeping.resize(s.particles.size(), 0);  // empty State::sleeping: all awake
     f.write("/state/particles/sleeping", sleeping);
 
-    const std::size_t nc = s.contacts.size();
-    std::vector<std::uint8_t> kind(nc);
-    std::vector<std::uint32_t> ci(nc), cj(nc);
-    std::vector<double> spring(nc), lambda(nc);
-    for (std::size_t k = 0; k < nc; ++k) {
-      kind[k] = std::uint8_t(s.contacts[k].kind);
-      ci[k] = s.contacts[k].i;
-      cj[k] = s.contacts[k].j;
-      spring[k] = s.contacts[k].tangential_displacement;
-      lambda[k] = s.contacts[k].lambda;
-    }
     f.create_group("/state/contacts");
-    f.attr("/state/contacts", "count", std::int64_t(nc));
-    f.write("/state/contacts/kind", kind);
-    f.write("/state/contacts/i", ci);
-    f.write("/state/contacts/j", cj);
-    f.write("/state/contacts/tangential_displacement", spring);
-    f.write("/state/contacts/lambda", lambda);
+    f.attr("/state/contacts", "count", std::int64_t(s.contacts.size()));
+    write_field(f, "/state/contacts/", s.contacts, contact_kind);
+    for (const auto& c : contact_indices) write_field(f, "/state/contacts/", s.contacts, c);
+    for (const auto& c : contact_doubles) write_field(f, "/state/contacts/", s.contacts, c);
 
     const FillProgress& p = r.progress;
     f.create_group("/progress");
@@ -303,18 +367,16 @@ FillingRecord read_filling(const std::string& path) {
     if (std::any_of(sl.begin(), sl.end(), [](std::uint8_t v) { return v != 0; })) s.sleeping = sl;
   }
   const auto nc = std::size_t(f.attr_int("/state/contacts", "count"));
-  const auto kind = f.read_u8("/state/contacts/kind");
-  const auto ci = f.read_u32("/state/contacts/i");
-  const auto cj = f.read_u32("/state/contacts/j");
-  const auto spring = f.read_doubles("/state/contacts/tangential_displacement");
-  const auto lambda = f.read_doubles("/state/contacts/lambda");
-  if (kind.size() != nc || ci.size() != nc || cj.size() != nc || spring.size() != nc || lambda.size() != nc)
-    throw std::runtime_error(path + ": /state/contacts datasets differ in length from count = " + std::to_string(nc));
   s.contacts.resize(nc);
-  for (std::size_t k = 0; k < nc; ++k) {
-    if (kind[k] > 1) throw std::runtime_error(path + ": /state/contacts/kind[" + std::to_string(k) + "] is not 0 or 1");
-    s.contacts[k] = {ContactKind(kind[k]), ci[k], cj[k], spring[k], lambda[k]};
-  }
+  FieldReader<ContactHistory> contacts{f, "/state/contacts/", s.contacts, true};
+  contacts(contact_kind);
+  for (const auto& c : contact_indices) contacts(c);
+  for (const auto& c : contact_doubles) contacts(c);
+  if (contacts.mismatch)
+    throw std::runtime_error(path + ": /state/contacts datasets differ in length from count = " + std::to_string(nc));
+  for (std::size_t k = 0; k < nc; ++k)
+    if (std::uint8_t(s.contacts[k].kind) > 1)
+      throw std::runtime_error(path + ": /state/contacts/kind[" + std::to_string(k) + "] is not 0 or 1");
 
   FillProgress& p = r.progress;
   const std::string phase = f.attr_string("/progress", "phase");
@@ -380,29 +442,12 @@ void write_profiles(const std::string& path, const ProfilesRecord& r) {
     f.write("/wall/normal", nf);
     f.write("/wall/shear", sf);
 
-    const std::size_t ns = m.sections.size();
-    std::vector<double> sh(ns), sd(ns), sv(ns);
-    for (std::size_t k = 0; k < ns; ++k) sh[k] = m.sections[k].height, sd[k] = m.sections[k].depth, sv[k] = m.sections[k].sigma_v;
     f.create_group("/sections");
-    f.write("/sections/height", sh);
-    f.write("/sections/depth", sd);
-    f.write("/sections/sigma_v", sv);
+    for (const auto& c : section_fields) write_field(f, "/sections/", m.sections, c);
 
-    const std::size_t nl = m.slabs.size();
-    std::vector<double> lo(nl), hi(nl), mid(nl), cut(nl), lw(nl);
-    std::vector<std::int64_t> cnt(nl);
-    for (std::size_t k = 0; k < nl; ++k) {
-      const auto& s = m.slabs[k];
-      lo[k] = s.y_lo, hi[k] = s.y_hi, mid[k] = s.depth_mid, cut[k] = s.sigma_cut_mean, lw[k] = s.sigma_love_weber;
-      cnt[k] = std::int64_t(s.particles);
-    }
     f.create_group("/love_weber");
-    f.write("/love_weber/y_lo", lo);
-    f.write("/love_weber/y_hi", hi);
-    f.write("/love_weber/depth_mid", mid);
-    f.write("/love_weber/sigma_cut_mean", cut);
-    f.write("/love_weber/sigma_love_weber", lw);
-    f.write("/love_weber/particles", cnt);
+    for (const auto& c : slab_doubles) write_field(f, "/love_weber/", m.slabs, c);
+    write_field(f, "/love_weber/", m.slabs, slab_particles);
 
     const DimensionlessProfiles& dp = r.dimensionless;
     f.create_group("/dimensionless/wall");
@@ -417,10 +462,7 @@ void write_profiles(const std::string& path, const ProfilesRecord& r) {
     f.write("/dimensionless/wall/side", side2);
     f.write("/dimensionless/wall/normal", n2);
     f.write("/dimensionless/wall/shear", s2);
-    std::vector<double> sx(dp.sections.size()), S(dp.sections.size());
-    for (std::size_t k = 0; k < dp.sections.size(); ++k) sx[k] = dp.sections[k].x, S[k] = dp.sections[k].S;
-    f.write("/dimensionless/sections/x", sx);
-    f.write("/dimensionless/sections/S", S);
+    for (const auto& c : dimensionless_section_fields) write_field(f, "/dimensionless/sections/", dp.sections, c);
   });
 }
 
@@ -446,8 +488,11 @@ ProfilesRecord read_profiles(const std::string& path) {
   m.kinetic_energy = f.attr_double("/scalars", "kinetic_energy");
   m.particles = std::size_t(f.attr_int("/scalars", "particles"));
 
+  auto differ = [&](const char* group) {
+    return std::runtime_error(path + ": datasets of " + group + " differ in length");
+  };
   auto same = [&](std::size_t a, std::size_t b, const char* group) {
-    if (a != b) throw std::runtime_error(path + ": datasets of " + group + " differ in length");
+    if (a != b) throw differ(group);
   };
   const auto h = f.read_doubles("/wall/height"), d = f.read_doubles("/wall/depth"), nf = f.read_doubles("/wall/normal"),
              sf = f.read_doubles("/wall/shear");
@@ -456,19 +501,13 @@ ProfilesRecord read_profiles(const std::string& path) {
       same(h.size(), side.size(), "/wall");
   for (std::size_t k = 0; k < h.size(); ++k)
     m.wall_contacts.push_back({h[k], d[k], side[k] ? Boundary::right_wall : Boundary::left_wall, nf[k], sf[k]});
-  const auto sh = f.read_doubles("/sections/height"), sd = f.read_doubles("/sections/depth"),
-             sv = f.read_doubles("/sections/sigma_v");
-  same(sh.size(), sd.size(), "/sections"), same(sh.size(), sv.size(), "/sections");
-  for (std::size_t k = 0; k < sh.size(); ++k) m.sections.push_back({sh[k], sd[k], sv[k]});
-  const auto lo = f.read_doubles("/love_weber/y_lo"), hi = f.read_doubles("/love_weber/y_hi"),
-             mid = f.read_doubles("/love_weber/depth_mid"), cut = f.read_doubles("/love_weber/sigma_cut_mean"),
-             lw = f.read_doubles("/love_weber/sigma_love_weber");
-  const auto cnt = f.read_i64("/love_weber/particles");
-  same(lo.size(), hi.size(), "/love_weber"), same(lo.size(), mid.size(), "/love_weber"),
-      same(lo.size(), cut.size(), "/love_weber"), same(lo.size(), lw.size(), "/love_weber"),
-      same(lo.size(), cnt.size(), "/love_weber");
-  for (std::size_t k = 0; k < lo.size(); ++k)
-    m.slabs.push_back({lo[k], hi[k], mid[k], cut[k], lw[k], std::size_t(cnt[k])});
+  FieldReader<Section> sections{f, "/sections/", m.sections, false};
+  for (const auto& c : section_fields) sections(c);
+  if (sections.mismatch) throw differ("/sections");
+  FieldReader<LoveWeberSlab> slabs{f, "/love_weber/", m.slabs, false};
+  for (const auto& c : slab_doubles) slabs(c);
+  slabs(slab_particles);
+  if (slabs.mismatch) throw differ("/love_weber");
 
   DimensionlessProfiles& dp = r.dimensionless;
   dp.half_width = f.attr_double("/dimensionless", "half_width");
@@ -479,9 +518,9 @@ ProfilesRecord read_profiles(const std::string& path) {
   same(x.size(), n2.size(), "/dimensionless/wall"), same(x.size(), s2.size(), "/dimensionless/wall"),
       same(x.size(), side2.size(), "/dimensionless/wall");
   for (std::size_t k = 0; k < x.size(); ++k) dp.wall.push_back({x[k], side2[k] != 0, n2[k], s2[k]});
-  const auto sx = f.read_doubles("/dimensionless/sections/x"), S = f.read_doubles("/dimensionless/sections/S");
-  same(sx.size(), S.size(), "/dimensionless/sections");
-  for (std::size_t k = 0; k < sx.size(); ++k) dp.sections.push_back({sx[k], S[k]});
+  FieldReader<DimensionlessSection> dsections{f, "/dimensionless/sections/", dp.sections, false};
+  for (const auto& c : dimensionless_section_fields) dsections(c);
+  if (dsections.mismatch) throw differ("/dimensionless/sections");
   return r;
 }
 
