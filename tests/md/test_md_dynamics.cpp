@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "janssen/md/system.hpp"
+#include "md_test_piles.hpp"
 #include "md_test_util.hpp"
 
 using namespace janssen::md;
@@ -175,27 +176,6 @@ TEST_CASE("md dynamics: a particle sliding on a wall decelerates at mu g and end
   }
 }
 
-namespace {
-
-// Settled: the largest kinetic energy sampled every 100 steps over 0.05 s is below 1e-12 J per
-// particle. (Ellipse piles can keep a slow, barely damped rocking mode for seconds: there is no
-// tangential damping between particles. The seeds below settle within about 1 s.)
-System settled_pile(ShapeKind shape, double a, double b, std::size_t n, double half_width, std::uint32_t seed) {
-  System sys(shape, Material{}, Options{}, silo_walls(half_width));
-  md_test::add_lattice(sys, n, half_width, a, b, seed);
-  for (int window = 0; window < 60; ++window) {
-    double worst = 0;
-    for (int k = 0; k < 50; ++k) {
-      sys.step(100);
-      worst = std::max(worst, sys.kinetic_energy());
-    }
-    if (worst < 1e-12 * static_cast<double>(n)) break;
-  }
-  return sys;
-}
-
-}  // namespace
-
 TEST_CASE("md dynamics: a settled pile is in static force balance and the walls carry its weight", "[md]") {
   const auto [a, b] = semi_axes_for_aspect(2.25);
   struct Case {
@@ -208,7 +188,7 @@ TEST_CASE("md dynamics: a settled pile is in static force balance and the walls 
   // when |v| < 1e-4 m/s; summed, floor + wall friction = weight within 1e-3 W.
   for (const Case& c : cases) {
     const std::size_t n = 40;
-    System sys = settled_pile(c.shape, c.a, c.b, n, 0.05, c.seed);
+    System sys = md_test::settled_pile(c.shape, c.a, c.b, n, 0.05, c.seed);
     const Material& m = sys.material();
     const double W = static_cast<double>(n) * m.mass * m.gravity;
     const Particles& p = sys.particles();

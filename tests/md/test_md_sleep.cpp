@@ -13,6 +13,7 @@
 #include "janssen/md/state_io.hpp"
 #include "janssen/md/system.hpp"
 #include "janssen/md/walls.hpp"
+#include "md_test_piles.hpp"
 #include "md_test_util.hpp"
 
 using namespace janssen::md;
@@ -20,20 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-System settled(ShapeKind shape, double a, double b, std::size_t n, double half_width, std::uint32_t seed,
-               const Options& o = Options{}) {
-  System sys(shape, Material{}, o, silo_walls(half_width));
-  md_test::add_lattice(sys, n, half_width, a, b, seed);
-  for (int window = 0; window < 60; ++window) {
-    double worst = 0;
-    for (int k = 0; k < 50; ++k) {
-      sys.step(100);
-      worst = std::max(worst, sys.kinetic_energy());
-    }
-    if (worst < 1e-12 * static_cast<double>(n)) break;
-  }
-  return sys;
-}
+using md_test::settled_pile;
 
 // Puts to sleep every particle whose centre is below the median height.
 void sleep_lower_half(System& sys) {
@@ -64,7 +52,7 @@ bool identical(const Particles& p, const Particles& q) {
 
 TEST_CASE("md sleep: sleepers do not move, and a particle falling on a sleeping pile wakes every particle it strikes",
           "[md]") {
-  System sys = settled(ShapeKind::disk, 0.01, 0.01, 40, 0.05, 7u);
+  System sys = settled_pile(ShapeKind::disk, 0.01, 0.01, 40, 0.05, 7u);
   const std::size_t n = sys.size();
   for (std::size_t i = 0; i < n; ++i) sys.set_sleeping(i, true);
   REQUIRE(sys.sleeping_count() == n);
@@ -111,8 +99,8 @@ TEST_CASE("md sleep: a settled pile with its lower half asleep stays in static b
   for (ShapeKind shape : {ShapeKind::disk, ShapeKind::ellipse}) {
     const double pa = shape == ShapeKind::disk ? 0.01 : a, pb = shape == ShapeKind::disk ? 0.01 : b;
     const std::size_t n = 40;
-    System ref = settled(shape, pa, pb, n, 0.05, 12u);
-    System sys = settled(shape, pa, pb, n, 0.05, 12u);
+    System ref = settled_pile(shape, pa, pb, n, 0.05, 12u);
+    System sys = settled_pile(shape, pa, pb, n, 0.05, 12u);
     sleep_lower_half(sys);
     REQUIRE(sys.sleeping_count() >= n / 2 - 1);
     const Material& m = sys.material();
