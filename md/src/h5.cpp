@@ -251,44 +251,34 @@ std::string File::read_string(const std::string& name) const {
   return s;
 }
 
-namespace {
-void write_attr(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, bool& ok) {
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  Handle space(H5Screate(H5S_SCALAR), Handle::Kind::dataspace);
-  Handle a(H5Acreate2(obj, name.c_str(), file_type, space.id(), H5P_DEFAULT, H5P_DEFAULT), Handle::Kind::attribute);
-  ok = a.valid() && H5Awrite(a.id(), mem_type, data) >= 0;
-}
-}  // namespace
-
-// Attributes: H5Oopen gives a generic object id (group or dataset), closed with H5Oclose.
-void File::attr(const std::string& object, const std::string& name, double value) {
+// Attributes: H5Oopen gives a generic object id (group or dataset), closed with H5Oclose. A scalar
+// attribute of the same name is replaced.
+void File::write_attr_raw(const std::string& object, const std::string& name, hid_t file_type, hid_t mem_type,
+                          const void* data) {
   Quiet q;
   hid_t o = H5Oopen(id(), object.c_str(), H5P_DEFAULT);
   if (o < 0) fail("opening object " + object);
   bool ok = false;
-  write_attr(o, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, ok);
+  {
+    if (H5Aexists(o, name.c_str()) > 0) H5Adelete(o, name.c_str());
+    Handle space(H5Screate(H5S_SCALAR), Handle::Kind::dataspace);
+    Handle a(H5Acreate2(o, name.c_str(), file_type, space.id(), H5P_DEFAULT, H5P_DEFAULT), Handle::Kind::attribute);
+    ok = a.valid() && H5Awrite(a.id(), mem_type, data) >= 0;
+  }
   H5Oclose(o);
   if (!ok) fail("writing attribute " + object + "@" + name);
+}
+void File::attr(const std::string& object, const std::string& name, double value) {
+  write_attr_raw(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 void File::attr(const std::string& object, const std::string& name, std::int64_t value) {
-  Quiet q;
-  hid_t o = H5Oopen(id(), object.c_str(), H5P_DEFAULT);
-  if (o < 0) fail("opening object " + object);
-  bool ok = false;
-  write_attr(o, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, ok);
-  H5Oclose(o);
-  if (!ok) fail("writing attribute " + object + "@" + name);
+  write_attr_raw(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
 }
 void File::attr(const std::string& object, const std::string& name, const std::string& value) {
   Quiet q;
-  hid_t o = H5Oopen(id(), object.c_str(), H5P_DEFAULT);
-  if (o < 0) fail("opening object " + object);
   Handle t = string_type();
   const char* p = value.c_str();
-  bool ok = false;
-  write_attr(o, name, t.id(), t.id(), &p, ok);
-  H5Oclose(o);
-  if (!ok) fail("writing attribute " + object + "@" + name);
+  write_attr_raw(object, name, t.id(), t.id(), &p);
 }
 
 namespace {

@@ -94,6 +94,8 @@ class File {
   [[noreturn]] void fail(const std::string& what) const;
   void write_raw(const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
                  const std::vector<hsize_t>& dims);
+  void write_attr_raw(const std::string& object, const std::string& name, hid_t file_type, hid_t mem_type,
+                      const void* data);
   template <class T>
   std::vector<T> read_raw(const std::string& name, hid_t mem_type, std::vector<hsize_t>* dims) const;
 
