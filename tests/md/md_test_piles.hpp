@@ -1,5 +1,6 @@
 #pragma once
-// Test helper for janssen::md: a small pile dropped from a jittered lattice and left to settle.
+// Test helpers for janssen::md: a small pile dropped from a jittered lattice and left to settle,
+// and a shaken box of ellipses.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +29,19 @@ inline janssen::md::System settled_pile(janssen::md::ShapeKind shape, double a, 
     }
     if (worst < 1e-12 * static_cast<double>(n)) break;
   }
+  return sys;
+}
+
+// Half-width [m] of shaken_box's silo, for restarting it from its State.
+constexpr double shaken_box_half_width = 0.06;
+
+// 60 ellipses of aspect 3 thrown from add_lattice (seed 11, velocities up to 0.5 m/s) into a silo of
+// half-width shaken_box_half_width: a busy box (many collisions, rebuilds) for the determinism tests.
+inline janssen::md::System shaken_box(const janssen::md::Options& options) {
+  const auto [a, b] = janssen::md::semi_axes_for_aspect(3.0);
+  janssen::md::System sys(janssen::md::ShapeKind::ellipse, janssen::md::Material{}, options,
+                          janssen::md::silo_walls(shaken_box_half_width));
+  add_lattice(sys, 60, shaken_box_half_width, a, b, 11u, 0.5);
   return sys;
 }
 

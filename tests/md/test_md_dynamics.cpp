@@ -237,13 +237,11 @@ Particles run_box(int threads, double skin, std::uint64_t steps_a, std::uint64_t
   Options o;
   o.threads = threads;
   o.neighbour_skin = skin;
-  const auto [a, b] = semi_axes_for_aspect(3.0);
-  System sys(ShapeKind::ellipse, Material{}, o, silo_walls(0.06));
-  md_test::add_lattice(sys, 60, 0.06, a, b, 11u, 0.5);
+  System sys = md_test::shaken_box(o);
   sys.step(steps_a);
   if (restart) {
     const State st = sys.state();
-    System again(st, Material{}, o, silo_walls(0.06));
+    System again(st, Material{}, o, silo_walls(md_test::shaken_box_half_width));
     again.step(steps_b);
     return again.particles();
   }

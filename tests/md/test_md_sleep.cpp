@@ -133,20 +133,18 @@ Particles run_sleeping_box(int threads, double skin, bool restart, std::vector<s
   Options o;
   o.threads = threads;
   o.neighbour_skin = skin;
-  const auto [a, b] = semi_axes_for_aspect(3.0);
-  System sys(ShapeKind::ellipse, Material{}, o, silo_walls(0.06));
-  md_test::add_lattice(sys, 60, 0.06, a, b, 11u, 0.5);
+  System sys = md_test::shaken_box(o);
   sys.step(3000);
   sleep_lower_half(sys);
   ParticleSpec s;
   s.y = top_of(sys) + 0.02;
   s.vy = -0.5;
-  s.a = a;
-  s.b = b;
+  s.a = sys.particles().a[0];  // the box's ellipses
+  s.b = sys.particles().b[0];
   sys.add_particle(s);
   sys.step(1500);
   if (restart) {
-    System again(sys.state(), Material{}, o, silo_walls(0.06));
+    System again(sys.state(), Material{}, o, silo_walls(md_test::shaken_box_half_width));
     again.step(1500);
     if (flags) *flags = again.state().sleeping;
     return again.particles();
