@@ -8,7 +8,7 @@ then compares the two groups statistic by statistic: the difference of the group
 seed-to-seed spread, Welch's t = (mean_on - mean_off) / sqrt(sd_on^2/n_on + sd_off^2/n_off).
 
   /usr/bin/python3 validation/sleep_validation.py --janssen build/bin/janssen --seeds 1,2,3 \
-      --work /tmp/sleepval [--scenes quick-dt5e-5,quick-dt5e-5-force,quick-disks,quick-disks-force,quick] [--jobs 2]
+      --work /tmp/sleepval [--scenes quick-dt4e-5-force,quick-dt5e-5,quick-dt5e-5-force,quick-disks,...] [--jobs 2]
 
 The sleep keys of each variant are spelled out in SCENES (the documented tables used these; the
 awake runs of a scene and of its "-force" variant are the same fillings: link the folders).
@@ -18,6 +18,9 @@ Markdown table and writes WORK/summary.json. Statistics per filling:
   K_mean (mean wall normal force per wall over the integral of S over the depth, dimensionless),
   S_mean / S_sd in depth bins [x, x + 1) R for x in --depths (the S(x) values on the section grid),
   kappa_K, I_K, mu_m from `janssen estimate --profiles`, and the fill's CPU time.
+Each row has Welch's t, its Welch-Satterthwaite degrees of freedom and the two-sided p; a statistic
+"fails" when p < 0.05 (the flagged list after each table; with 15 statistics about 0.75 are
+expected to fail by chance), and the Bonferroni level 0.05/15 is reported beside it.
 """
 import argparse
 import json
@@ -32,11 +35,12 @@ from concurrent.futures import ThreadPoolExecutor
 
 import h5py
 import numpy as np
+from scipy import stats as sps
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None, extra=""):
+def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None, extra="", allow_unstable=False):
     with open(os.path.join(HERE, "scenes", base + ".toml")) as f:
         t = f.read()
     t = re.sub(r"(?m)^seed = \d+", "seed = %d" % seed, t)
@@ -46,20 +50,29 @@ def scene_text(base, seed, sleep, aspect=None, name=None, fill_dt=None, extra=""
         t = re.sub(r"(?m)^aspect = [0-9.]+", "aspect = %r" % aspect, t)
     if fill_dt is not None:
         t = re.sub(r"(?m)^fill = [0-9.e+-]+", "fill = %r" % fill_dt, t)
+    if allow_unstable:  # skip the engine's time-step check (reproduces runs made before the ellipse fix)
+        t = re.sub(r"(?m)^allow_unstable = \w+", "allow_unstable = true", t)
     t = re.sub(r"(?ms)^\[sleep\].*?(?=^\[)", "", t)  # drop a [sleep] table of the base scene
     t += "\n[sleep]\nenabled = %s\n%s" % ("true" if sleep else "false", extra if sleep else "")
     return t
 
 
 SPEED_ONLY = "force_ratio = 0.0\nwake_force_ratio = 0.0\n"
-SCENES = {  # name: (base scene file, aspect override, fill time step override [s], extra [sleep] keys)
+FORCE_RULES = "force_ratio = 0.2\nwake_force_ratio = 0.2\n"
+# name: (base scene file, aspect override, fill time step override [s], extra [sleep] keys, allow_unstable)
+# The engine accepts at most 4.92e-5 s for e = 2.25 since the ellipse time-step fix (docs/md.md); the
+# variants at 5e-5 s and 7e-5 s (made before it) set allow_unstable = true to run as they did then.
+SCENES = {
+    # the scenes' fill dt 4e-5 s with the force rules (the built-in `quick` sleep table): sleep only when
+    # |F_i| < 0.2 m g, wake when the force changed by 0.2 m g
+    "quick-dt4e-5-force": ("quick", None, 4e-5, FORCE_RULES, False),
     # speed wake rule only (force tests off):
-    "quick": ("quick", None, None, SPEED_ONLY),         # as built in: dt 7e-5 s (the ellipse pile rings, docs/md.md)
-    "quick-dt5e-5": ("quick", None, 5e-5, SPEED_ONLY),  # the same at a fill dt the ellipse pile is stable at
-    "quick-disks": ("quick", 1.0, None, SPEED_ONLY),    # 600 disks, dt 7e-5 s
-    # dt 5e-5 s with the force rules: sleep only when |F_i| < 0.2 m g, wake when the force changed by 0.2 m g
-    "quick-dt5e-5-force": ("quick", None, 5e-5, "force_ratio = 0.2\nwake_force_ratio = 0.2\n"),
-    "quick-disks-force": ("quick", 1.0, None, "force_ratio = 0.2\nwake_force_ratio = 0.2\n"),
+    "quick": ("quick", None, 7e-5, SPEED_ONLY, True),           # dt 7e-5 s as built in before the fix (the ellipse pile rings)
+    "quick-dt5e-5": ("quick", None, 5e-5, SPEED_ONLY, True),    # dt 5e-5 s
+    "quick-disks": ("quick", 1.0, 7e-5, SPEED_ONLY, False),     # 600 disks, dt 7e-5 s (within the disk limit)
+    # dt 5e-5 s with the force rules
+    "quick-dt5e-5-force": ("quick", None, 5e-5, FORCE_RULES, True),
+    "quick-disks-force": ("quick", 1.0, 7e-5, FORCE_RULES, False),
 }
 
 
@@ -74,14 +87,14 @@ def run(cmd, log):
 
 
 def one(janssen, work, scene, seed, sleep):
-    base, aspect, fill_dt, extra = SCENES[scene]
+    base, aspect, fill_dt, extra, unstable = SCENES[scene]
     d = os.path.join(work, "%s-seed%d-%s" % (scene, seed, "sleep" if sleep else "awake"))
     os.makedirs(d, exist_ok=True)
     prof, est, timing = os.path.join(d, "profiles.h5"), os.path.join(d, "estimate.json"), os.path.join(d, "time.txt")
     if not (os.path.exists(prof) and os.path.exists(est) and os.path.exists(timing)):
         sc = os.path.join(d, "scene.toml")
         with open(sc, "w") as f:
-            f.write(scene_text(base, seed, sleep, aspect, scene, fill_dt, extra))
+            f.write(scene_text(base, seed, sleep, aspect, scene, fill_dt, extra, unstable))
         log = os.path.join(d, "log.txt")
         fill = os.path.join(d, "filling.h5")
         # /usr/bin/time reports the fill's own CPU time (threads run in parallel in one pool).
@@ -125,7 +138,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--janssen", default=os.path.join(HERE, "..", "build", "bin", "janssen"))
     ap.add_argument("--seeds", default="1,2,3")
-    ap.add_argument("--scenes", default="quick-dt5e-5,quick-dt5e-5-force,quick-disks,quick-disks-force")
+    ap.add_argument("--scenes", default="quick-dt4e-5-force")
     ap.add_argument("--work", default="/tmp/janssen-sleep-validation")
     ap.add_argument("--depths", default="2,4,6,8")
     ap.add_argument("--jobs", type=int, default=2)
@@ -148,20 +161,37 @@ def main():
     summary = {}
     for sc in scenes:
         print("\n### %s (%d seeds: %s)\n" % (sc, len(seeds), a.seeds))
-        print("| statistic | without sleep: mean (sd) | with sleep: mean (sd) | difference | Welch t |")
-        print("|---|---|---|---|---|")
+        print("| statistic | without sleep: mean (sd) | with sleep: mean (sd) | difference | Welch t | df | p |")
+        print("|---|---|---|---|---|---|---|")
         summary[sc] = {}
-        for key in rows[sc][False][0]:
+        keys = list(rows[sc][False][0])
+        m = len([k for k in keys if not k.startswith("fill_")])  # the statistics of the filling (not its cost)
+        failed = []
+        for key in keys:
             off = np.array([r[key] for r in rows[sc][False]])
             on = np.array([r[key] for r in rows[sc][True]])
             n0, n1 = len(off), len(on)
             s0 = off.std(ddof=1) if n0 > 1 else float("nan")
             s1 = on.std(ddof=1) if n1 > 1 else float("nan")
             diff = on.mean() - off.mean()
-            se = math.sqrt(s0 ** 2 / n0 + s1 ** 2 / n1) if n0 > 1 and n1 > 1 else float("nan")
+            v0, v1 = s0 ** 2 / n0, s1 ** 2 / n1
+            se = math.sqrt(v0 + v1) if n0 > 1 and n1 > 1 else float("nan")
             t = diff / se if se > 0 else float("nan")
-            summary[sc][key] = {"off": off.tolist(), "on": on.tolist(), "difference": diff, "welch_t": t}
-            print("| %s | %.4g (%.2g) | %.4g (%.2g) | %+.3g | %+.2f |" % (key, off.mean(), s0, on.mean(), s1, diff, t))
+            # Welch-Satterthwaite: df = (v0 + v1)^2 / (v0^2 / (n0 - 1) + v1^2 / (n1 - 1))
+            df = (v0 + v1) ** 2 / (v0 ** 2 / (n0 - 1) + v1 ** 2 / (n1 - 1)) if se > 0 else float("nan")
+            p = float(2 * sps.t.sf(abs(t), df)) if se > 0 else float("nan")
+            if not key.startswith("fill_") and p < 0.05:
+                failed.append(key)
+            summary[sc][key] = {"off": off.tolist(), "on": on.tolist(), "difference": diff, "welch_t": t,
+                                "df": df, "p": p}
+            print("| %s | %.4g (%.2g) | %.4g (%.2g) | %+.3g | %+.2f | %.1f | %.2g |"
+                  % (key, off.mean(), s0, on.mean(), s1, diff, t, df, p))
+        below_bonf = [k for k in failed if summary[sc][k]["p"] < 0.05 / m]
+        print("\n%s: %d of %d statistics with p < 0.05 (%.2f expected by chance): %s; below the Bonferroni level "
+              "0.05/%d = %.2g: %s" % (sc, len(failed), m, 0.05 * m, ", ".join(failed) or "none", m, 0.05 / m,
+                                      ", ".join(below_bonf) or "none"))
+        summary[sc]["failed_p_0.05"] = failed
+        summary[sc]["failed_bonferroni"] = below_bonf
     with open(os.path.join(a.work, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     return 0
