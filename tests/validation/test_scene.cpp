@@ -89,12 +89,12 @@ TEST_CASE("scene: the [sleep] table sets the fill's sleep rule and the engine's 
   CHECK(s.fill.sleep_force_ratio == 0.1);
   CHECK(s.engine.wake_speed == 0.02);
   CHECK(s.engine.wake_force_ratio == 0.3);
-  // On only where validated (e = 2.25 at fill dt 5e-5 s, docs/md.md), with both force rules.
+  // On only where validated (e = 2.25 at fill dt 4e-5 s, docs/md.md), with both force rules.
   for (const auto& name : builtin_scene_names()) {
     const Scene b = load_scene(name);
     const bool validated = name == "quick" || name == "paper-e2.25";
     CHECK(b.fill.sleep == validated);
-    if (validated) CHECK((b.fill.aspect == 2.25 && b.fill.fill_time_step <= 5e-5 && b.fill.sleep_force_ratio > 0 &&
+    if (validated) CHECK((b.fill.aspect == 2.25 && b.fill.fill_time_step <= 4e-5 && b.fill.sleep_force_ratio > 0 &&
                           b.engine.wake_force_ratio > 0));
   }
   CHECK_THROWS_WITH(parse_scene("[sleep]\ndepth = 0\n", "s.toml", "s"), Catch::Contains("sleep.depth = 0"));
