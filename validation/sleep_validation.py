@@ -66,6 +66,10 @@ SCENES = {
     # the scenes' fill dt 4e-5 s with the force rules (the built-in `quick` sleep table): sleep only when
     # |F_i| < 0.2 m g, wake when the force changed by 0.2 m g
     "quick-dt4e-5-force": ("quick", None, 4e-5, FORCE_RULES, False),
+    # the other paper shapes at their scenes' fill dt (validation/scenes/paper-e*.toml), force rules
+    "quick-e1.21-force": ("quick", 1.21, 6.5e-5, FORCE_RULES, False),
+    "quick-e3-force": ("quick", 3.0, 3.3e-5, FORCE_RULES, False),
+    "quick-e4-force": ("quick", 4.0, 2.8e-5, FORCE_RULES, False),
     # speed wake rule only (force tests off):
     "quick": ("quick", None, 7e-5, SPEED_ONLY, True),           # dt 7e-5 s as built in before the fix (the ellipse pile rings)
     "quick-dt5e-5": ("quick", None, 5e-5, SPEED_ONLY, True),    # dt 5e-5 s
