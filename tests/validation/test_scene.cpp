@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 
 #include "scene.hpp"
 
@@ -89,13 +90,21 @@ TEST_CASE("scene: the [sleep] table sets the fill's sleep rule and the engine's 
   CHECK(s.fill.sleep_force_ratio == 0.1);
   CHECK(s.engine.wake_speed == 0.02);
   CHECK(s.engine.wake_force_ratio == 0.3);
-  // On only where validated (e = 2.25 at fill dt 4e-5 s, docs/md.md), with both force rules.
+  // On only where validated (docs/md.md, "Sleeping particles"): with both force rules, for the
+  // aspect ratios and fill time steps of the validation runs (e = 2.25 at 4e-5 s, 3 at 3.3e-5 s,
+  // 4 at 2.8e-5 s).
+  const std::map<double, double> validated_dt{{2.25, 4e-5}, {3.0, 3.3e-5}, {4.0, 2.8e-5}};
   for (const auto& name : builtin_scene_names()) {
     const Scene b = load_scene(name);
-    const bool validated = name == "quick" || name == "paper-e2.25";
+    const bool validated = name == "quick" || name == "paper-e2.25" || name == "paper-e3.00" || name == "paper-e4.00";
     CHECK(b.fill.sleep == validated);
-    if (validated) CHECK((b.fill.aspect == 2.25 && b.fill.fill_time_step <= 4e-5 && b.fill.sleep_force_ratio > 0 &&
-                          b.engine.wake_force_ratio > 0));
+    if (validated) {
+      const auto it = validated_dt.find(b.fill.aspect);
+      REQUIRE(it != validated_dt.end());
+      CHECK(b.fill.fill_time_step <= it->second);
+      CHECK(b.fill.sleep_force_ratio > 0);
+      CHECK(b.engine.wake_force_ratio > 0);
+    }
   }
   CHECK_THROWS_WITH(parse_scene("[sleep]\ndepth = 0\n", "s.toml", "s"), Catch::Contains("sleep.depth = 0"));
   CHECK_THROWS_WITH(parse_scene("[sleep]\nwake_speed = -1\n", "s.toml", "s"), Catch::Contains("sleep.wake_speed = -1"));
