@@ -45,8 +45,10 @@ TEST_CASE("simulate: --json writes depths, each quantity with _se and _closed_fo
                "--out", csv.string()}) == 0);
   std::ifstream f(json);
   const nlohmann::json j = nlohmann::json::parse(f);
-  for (const char* key : {"depths", "mean", "var", "ma_mean", "ma_var", "paths", "solver", "seed", "threads", "seconds"})
+  for (const char* key :
+       {"depths", "mean", "var", "ma_mean", "ma_var", "paths", "solver", "seed", "threads", "ranks", "seconds"})
     CHECK(j.contains(key));
+  CHECK(j["ranks"] == 1);  // not under mpirun
   CHECK(j["paths"] == 20000);
   CHECK(j["solver"] == "series");
   CHECK(j["seed"] == 3);
