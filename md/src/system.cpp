@@ -472,11 +472,16 @@ void System::Impl::run(std::uint64_t nsteps) {
   const double wake_g = options.wake_force_ratio * material.gravity;  // times m: force threshold
   const double wake_v2 = options.wake_speed * options.wake_speed;
   const Integrator integ = options.integrator;
-  const int nthreads = options.threads;
   const std::size_t nw = walls.size();
-  thread_max.assign(static_cast<std::size_t>(nthreads) * 8, 0.0);
   if (!neighbours_valid) rebuild();
   if (!activity_valid) refresh_activity<S>();
+  // Team size from the awake count at entry (Options::min_awake_per_thread): a few barriers per step
+  // cost more than the work of a small awake set. Results do not depend on it.
+  int nthreads = options.threads;
+  if (options.min_awake_per_thread > 0)
+    nthreads = static_cast<int>(std::min<std::size_t>(
+        static_cast<std::size_t>(options.threads), std::max<std::size_t>(1, awake.size() / options.min_awake_per_thread)));
+  thread_max.assign(static_cast<std::size_t>(nthreads) * 8, 0.0);
 
   // The loops run over awake (particles), active (pairs) and border (sleepers next to awake ones);
   // the lists change only inside `single` blocks, whose barriers every thread passes before reading

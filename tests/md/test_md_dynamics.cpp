@@ -236,6 +236,7 @@ namespace {
 Particles run_box(int threads, double skin, std::uint64_t steps_a, std::uint64_t steps_b, bool restart) {
   Options o;
   o.threads = threads;
+  o.min_awake_per_thread = 0;  // a real team of `threads` for these 60 particles
   o.neighbour_skin = skin;
   System sys = md_test::shaken_box(o);
   sys.step(steps_a);

@@ -132,6 +132,7 @@ namespace {
 Particles run_sleeping_box(int threads, double skin, bool restart, std::vector<std::uint8_t>* flags = nullptr) {
   Options o;
   o.threads = threads;
+  o.min_awake_per_thread = 0;  // a real team of `threads` for these 60 particles
   o.neighbour_skin = skin;
   System sys = md_test::shaken_box(o);
   sys.step(3000);

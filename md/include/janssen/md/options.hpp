@@ -27,6 +27,12 @@ struct Options {
   double time_step = 1e-5;               // dt [s]
   Integrator integrator = Integrator::velocity_verlet;
   int threads = 1;                       // OpenMP threads for the force loop (>= 1)
+  // Threads actually used by a step() call: min(threads, max(1, awake / min_awake_per_thread)),
+  // awake = particles not asleep when the call starts; 0 = always `threads`. Each step passes
+  // 4-5 barriers, which cost more than the work of a few hundred particles: the sleeping `quick`
+  // fill (about 100 awake while dropping) took 75 s wall on 2 threads against 58 s on 1 without
+  // this (docs/benchmarks.md). Results are bit-identical for any thread count either way.
+  std::size_t min_awake_per_thread = 256;
   double neighbour_skin = 0.002;         // Verlet-list skin [m]; rebuild when a particle moved skin/2
   // Stability check: refuse dt > max_time_step_fraction * pair_stable_time_step (system.hpp), the
   // Verlet limit of the stiffest damped contact mode. 0.49 keeps the disk bound of the LAMMPS dt
