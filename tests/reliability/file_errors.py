@@ -22,7 +22,9 @@ import subprocess
 import sys
 
 FAILURES = []
+SKIPPED = []
 CASES = 0
+NOBODY_REACHES_BUILD = True  # as root: can `nobody` run the program and reach the work folder?
 
 
 def run(cmd, limit_bytes=None, as_nobody=False):
@@ -47,6 +49,9 @@ def expect_error(name, cmd, names, absent=(), unchanged=None, **kw):
     """cmd must fail, stderr must contain every string of `names`, no file of `absent` may exist
     (nor its temporary), and the file `unchanged` must keep its bytes."""
     global CASES
+    if kw.get("as_nobody") and not NOBODY_REACHES_BUILD:
+        SKIPPED.append(name)
+        return
     CASES += 1
     before = open(unchanged, "rb").read() if unchanged else None
     r = run(cmd, **kw)
@@ -75,6 +80,13 @@ def main():
     os.makedirs(work)
     os.chmod(work, 0o755)
     root = os.getuid() == 0
+    if root:  # the unwritable-folder cases run the program as `nobody`, which needs every parent folder
+        global NOBODY_REACHES_BUILD
+        try:
+            NOBODY_REACHES_BUILD = run([janssen, "--version"], as_nobody=True).returncode == 0 and \
+                run(["/usr/bin/test", "-x", work], as_nobody=True).returncode == 0
+        except OSError:
+            NOBODY_REACHES_BUILD = False
     ro = os.path.join(work, "readonly")
     os.makedirs(ro)
     os.chmod(ro, stat.S_IRUSR | stat.S_IXUSR | stat.S_IRGRP | stat.S_IXGRP | stat.S_IROTH | stat.S_IXOTH)
@@ -161,6 +173,10 @@ def main():
                  [truncated], [o("m.csv")])
 
     print("file_errors: %d cases, %d failed%s" % (CASES, len(FAILURES), (": " + ", ".join(FAILURES)) if FAILURES else ""))
+    if SKIPPED:
+        print("file_errors: %d unwritable-folder cases skipped: running as root, and user nobody cannot reach %s "
+              "or %s (a parent folder is not searchable by others): %s" % (len(SKIPPED), janssen, work,
+                                                                          ", ".join(SKIPPED)))
     sys.exit(1 if FAILURES else 0)
 
 
