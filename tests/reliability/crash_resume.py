@@ -11,7 +11,9 @@ Usage: crash_resume.py JANSSEN WORKDIR [--scene tiny] [--threads 2] [--kills 5] 
    Kills that land while a checkpoint is being written are detected by the temporary file
    <out>.checkpoint.tmp.<pid> they leave behind; at least one such kill is required (the kills
    continue, up to 4 x --kills, until one lands inside a write). A kill that lands after the final
-   output's rename (before the checkpoint's removal) ends the loop: the filling is complete. --preload (slow_rename.c) holds
+   output's rename (before the checkpoint's removal) ends the loop: the filling is complete. A run
+   that finishes before its kill must already equal ref.h5; the folder is then emptied and the
+   kills start over, so a fast machine cannot end the test before enough kills have landed. --preload (slow_rename.c) holds
    each complete temporary 50 ms before its rename, so that window is wide enough to hit.
 3. The final state file must equal ref.h5 bit for bit in every dataset and attribute of /state,
    /progress, /parameters and /scene (provenance - wall time, command line - differs by design).
@@ -83,6 +85,7 @@ def main():
     ckpt = out + ".checkpoint"
     kills = mid_write = resumes = 0
     killed_after_output = False
+    early = 0  # runs that finished before their kill
     while True:
         resume = os.path.exists(ckpt)
         cmd = base + ["--out", out, "--checkpoint-every", "0.2"] + (["--resume"] if resume else [])
@@ -100,7 +103,15 @@ def main():
             _, err = proc.communicate()
             if proc.returncode != 0:
                 fail("a run ended with status %d before the kill: %s" % (proc.returncode, err))
-            break  # finished before the kill landed
+            # Finished before the kill landed (a fast machine): the resumed filling must already equal
+            # the reference; then start over from an empty folder until enough kills have landed.
+            if contents(out) != contents(ref):
+                fail("a filling resumed %d times differs from the uninterrupted run" % resumes)
+            early += 1
+            if early > 4 * a.kills:
+                fail("the fill finished before the kill %d times" % early)
+            os.remove(out)
+            continue
         proc.send_signal(signal.SIGKILL)
         proc.wait()
         kills += 1
@@ -130,8 +141,9 @@ def main():
     for k in sorted(r):
         if r[k] != o[k]:
             fail("%s differs between the uninterrupted and the killed-and-resumed fill" % k)
-    print("crash_resume: %d kills (%d inside a checkpoint write), %d resumes, %d objects bit-identical to the "
-          "uninterrupted run (threads %d, reference run %.1f s)" % (kills, mid_write, resumes, len(r), a.threads, t_ref))
+    print("crash_resume: %d kills (%d inside a checkpoint write), %d resumes, %d runs done before their kill, %d objects "
+          "bit-identical to the uninterrupted run (threads %d, reference run %.1f s)"
+          % (kills, mid_write, resumes, early, len(r), a.threads, t_ref))
 
 
 if __name__ == "__main__":
