@@ -60,6 +60,17 @@ void check_against_row(const MonteCarloResult& m, const Row& r, double k = kK) {
 }
 }  // namespace
 
+namespace {
+// A run of `paths` paths on 2 threads (RunOptions' defaults otherwise: seed 1, no target).
+RunOptions two_threads(std::uint64_t paths, std::uint64_t seed = 1) {
+  RunOptions o;
+  o.max_paths = paths;
+  o.threads = 2;
+  o.seed = seed;
+  return o;
+}
+}  // namespace
+
 TEST_CASE("series: subordinator moment helpers reproduce the 40-digit mean and variance to 1e-13",
           "[janssen][montecarlo]") {
   for (const Row& r : kRows) {
@@ -90,10 +101,7 @@ TEST_CASE("series: the chosen truncation keeps the exact bias of mean and varian
 
 TEST_CASE("series: mean, variance, covariance and window moments match the 40-digit closed forms",
           "[janssen][montecarlo][statistical]") {
-  RunOptions o;
-  o.max_paths = 100000;
-  o.threads = 2;
-  o.seed = 20261213;
+  const RunOptions o = two_threads(100000, 20261213);
   for (const Row& r : kRows) {
     const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
     const MomentRequest q = request_for(r);
@@ -108,9 +116,7 @@ TEST_CASE("estimators: streaming plain Monte Carlo gives the stored-sample estim
   const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
   const MomentRequest q = request_for(r);
   const JumpSeriesSolver s(p, q.observation_depths());
-  RunOptions o;
-  o.max_paths = 30000;
-  o.threads = 2;
+  const RunOptions o = two_threads(30000);
   const MonteCarloResult a = run_monte_carlo(s, q, o), b = run_monte_carlo_streaming(s, q, o);
   REQUIRE(a.paths == b.paths);
   auto close = [](const Estimate& x, const Estimate& y) {
@@ -154,10 +160,7 @@ TEST_CASE("series: the control-variate path is the plain path, and its control h
 
 TEST_CASE("series: the control-variate estimator matches the closed forms within 5 SE with a smaller SE than plain",
           "[janssen][montecarlo][statistical]") {
-  RunOptions o;
-  o.max_paths = 50000;
-  o.threads = 2;
-  o.seed = 20261213;
+  const RunOptions o = two_threads(50000, 20261213);
   for (const Row& r : kRows) {
     const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
     const MomentRequest q = request_for(r);
@@ -173,10 +176,7 @@ TEST_CASE("series: the control-variate estimator matches the closed forms within
 
 TEST_CASE("series: randomized truncation is unbiased where the coarse truncation it starts from is not",
           "[janssen][montecarlo][statistical]") {
-  RunOptions o;
-  o.max_paths = 100000;
-  o.threads = 2;
-  o.seed = 20261214;
+  const RunOptions o = two_threads(100000, 20261214);
   const Row& r = kRows[2];
   const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
   const MomentRequest q = request_for(r);
@@ -203,9 +203,7 @@ TEST_CASE("grid: the Monte Carlo mean matches the scheme's exact expectation bet
   MomentRequest q;
   q.depths = {5};
   GridSolver g(p, {5}, GridOptions{d});
-  RunOptions o;
-  o.max_paths = 200000;
-  o.threads = 2;
+  const RunOptions o = two_threads(200000);
   const auto m = run_monte_carlo(g, q, o);
   INFO("mean " << m.mean[0].value << " +- " << m.mean[0].se << ", beta E S " << beta * r.mean);
   CHECK(std::abs(m.mean[0].value - beta * r.mean) < kK * m.mean[0].se);
@@ -231,9 +229,7 @@ TEST_CASE("grid: Richardson extrapolation removes the first-order bias that plai
   const Row& r = kRows[1];  // lambda = 10, kappa = 0.3, x = 10
   const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
   const MomentRequest q = request_for(r);
-  RunOptions o;
-  o.max_paths = 100000;
-  o.threads = 2;
+  const RunOptions o = two_threads(100000);
   GridSolver g(p, q.observation_depths(), GridOptions{0.5});
   const auto rich = run_richardson(g, q, o);
   check_against_row(rich, r);
@@ -251,9 +247,7 @@ TEST_CASE("mlmc: adaptive levels reach the target RMSE and the estimates agree w
   MlmcOptions ml;
   ml.target_rmse = 4e-3;
   ml.target = TargetQuantity::variance;
-  RunOptions o;
-  o.max_paths = 5000000;
-  o.threads = 2;
+  const RunOptions o = two_threads(5000000);
   const auto m = run_mlmc(p, q, ml, o);
   INFO(m.message);
   CHECK(m.reason == StopReason::target_reached);
@@ -328,9 +322,7 @@ TEST_CASE("cvode: kappa(x) = 2 kappa through the profile gives the moments of no
   CvodeSolver cv(base, {2.0}, co);
   MomentRequest q;
   q.depths = {2.0};
-  RunOptions o;
-  o.max_paths = 3000;
-  o.threads = 2;
+  const RunOptions o = two_threads(3000);
   const auto m = run_monte_carlo(cv, q, o);
   const double exact_mean = GridSolver::mean_bias_factor(doubled, 0.25) * subordinator_mean(doubled.P1(), 2.0);
   const double exact_var = subordinator_variance(doubled.P1(), doubled.P2(), doubled.D(), 2.0);

@@ -119,32 +119,32 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   };
 
-  mc::RunOptions ro;
-  ro.threads = 2;
+  // Every run: 2 threads, the given seed and path budget.
+  auto options = [](std::uint64_t seed, std::uint64_t paths) {
+    mc::RunOptions o;
+    o.threads = 2;
+    o.seed = seed;
+    o.max_paths = paths;
+    return o;
+  };
   // Jump series (bias tolerance 3e-4 relative, below every SE reached here).
   mc::JumpSeriesOptions so;
   so.bias_tolerance = 3e-4;
   const mc::JumpSeriesSolver series(p, obs, so);
   for (std::uint64_t n : {2000ull, 8000ull, 32000ull, 128000ull, 512000ull, 2048000ull})
     sweep("series", "bias 3e-4", 2, 4, [&](std::uint64_t seed) {
-      mc::RunOptions o = ro;
-      o.seed = seed;
-      o.max_paths = n;
+      const mc::RunOptions o = options(seed, n);
       return mc::run_monte_carlo(series, req, o);
     });
   // Control variate (coarser truncation at ell / 2 of the same path) and randomized truncation.
   for (std::uint64_t n : {2000ull, 8000ull, 32000ull, 128000ull, 512000ull})
     sweep("series-cv", "bias 3e-4", 2, 4, [&](std::uint64_t seed) {
-      mc::RunOptions o = ro;
-      o.seed = seed;
-      o.max_paths = n;
+      const mc::RunOptions o = options(seed, n);
       return mc::run_control_variate(series, req, o);
     });
   for (std::uint64_t n : {2000ull, 8000ull, 32000ull, 128000ull, 512000ull})
     sweep("series-rg", "base 3e-4", 2, 4, [&](std::uint64_t seed) {
-      mc::RunOptions o = ro;
-      o.seed = seed;
-      o.max_paths = n;
+      const mc::RunOptions o = options(seed, n);
       return mc::run_randomized_truncation(series, req, o);
     });
   // Grid with N ~ d^-2 (bias and SE shrink together).
@@ -152,18 +152,14 @@ int main(int argc, char** argv) {
     const mc::GridSolver grid(p, obs, mc::GridOptions{d});
     const auto n = static_cast<std::uint64_t>(4000 * (0.8 / d) * (0.8 / d));
     sweep("grid", "d " + std::to_string(d).substr(0, 4), 2, 4, [&](std::uint64_t seed) {
-      mc::RunOptions o = ro;
-      o.seed = seed;
-      o.max_paths = n;
+      const mc::RunOptions o = options(seed, n);
       return mc::run_monte_carlo(grid, req, o);
     });
   }
   // Multilevel, adaptive for a target RMSE on Var S(10).
   for (double eps : {0.02, 0.01, 0.005, 0.0025, 0.00125}) {
     sweep("mlmc", "eps " + std::to_string(eps).substr(0, 6), 2, 3, [&](std::uint64_t seed) {
-      mc::RunOptions o = ro;
-      o.seed = seed;
-      o.max_paths = 100000000;
+      const mc::RunOptions o = options(seed, 100000000);
       mc::MlmcOptions mo;
       mo.coarse_cell = 0.5;
       mo.target_rmse = eps;
@@ -180,9 +176,7 @@ int main(int argc, char** argv) {
   const mc::CvodeSolver cvode(p, obs, co);
   for (std::uint64_t n : {100ull, 400ull, 1600ull})
     sweep("cvode", "d 0.1", 2, 2, [&](std::uint64_t seed) {
-      mc::RunOptions o = ro;
-      o.seed = seed;
-      o.max_paths = n;
+      const mc::RunOptions o = options(seed, n);
       return mc::run_monte_carlo(cvode, req, o);
     });
 
