@@ -20,13 +20,18 @@ include(cmake/Warnings.cmake)
 include(cmake/Sanitizers.cmake)  # JANSSEN_SANITIZE, JANSSEN_FUZZ (docs/reliability.md)
 
 if(JANSSEN_BUILD_TESTS)
-  enable_testing()  # before the modules: validation/ registers its programs as tests
+  enable_testing()  # before the modules: cli/ and validation/ register programs as tests
 endif()
 
 add_subdirectory(janssen)
 add_subdirectory(estimation)
 add_subdirectory(md)
+add_subdirectory(cli)
 add_subdirectory(validation)
+if(JANSSEN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
 
 if(JANSSEN_BUILD_TESTS)
   add_subdirectory(tests)

@@ -24,7 +24,7 @@ target_link_libraries(janssen_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 target_compile_definitions(janssen_hdf5 INTERFACE ${HDF5_C_DEFINITIONS})
 install(TARGETS janssen_hdf5 EXPORT JanssenTargets)
 # MPI (optional, OpenMPI from Debian: libopenmpi-dev openmpi-bin): only the `janssen` command line
-# uses it (`mpirun -np P janssen ensemble`, validation/src/ensemble_mpi.cpp). AUTO: used when found.
+# uses it (`mpirun -np P janssen ensemble`, cli/src/ensemble_mpi.cpp). AUTO: used when found.
 set(JANSSEN_WITH_MPI AUTO CACHE STRING "MPI for janssen ensemble: AUTO (when found), ON (required), OFF")
 set_property(CACHE JANSSEN_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 set(JANSSEN_HAVE_MPI OFF)

@@ -1,4 +1,4 @@
-// libFuzzer target: the CSV readers of `janssen estimate` (validation/src/estimate_csv.cpp). The
+// libFuzzer target: the CSV readers of `janssen estimate` (cli/src/estimate_csv.cpp). The
 // same bytes are read as wall.csv and as section.csv; each read must return data meeting the
 // documented constraints or throw std::runtime_error naming the file.
 #include <cmath>

@@ -1,4 +1,4 @@
-// libFuzzer target: the CSV input of `janssen moments --input` (validation/src/cmd_moments.cpp),
+// libFuzzer target: the CSV input of `janssen moments --input` (cli/src/cmd_moments.cpp),
 // driven through the command as main() runs it. Every input must either write the output CSV
 // (all values finite, variances >= 0) or throw std::runtime_error naming the input file, leaving
 // no output file.

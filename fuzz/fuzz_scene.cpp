@@ -1,4 +1,4 @@
-// libFuzzer target: the scene TOML reader (validation/src/scene.cpp). Any input must either give a
+// libFuzzer target: the scene TOML reader (cli/src/scene.cpp). Any input must either give a
 // Scene whose fill options validate, or throw std::runtime_error naming the source; anything else
 // (a sanitizer report, another exception type, an abort) is a crash.
 #include <cstddef>

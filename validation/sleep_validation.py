@@ -66,7 +66,7 @@ SCENES = {
     # the scenes' fill dt 4e-5 s with the force rules (the built-in `quick` sleep table): sleep only when
     # |F_i| < 0.2 m g, wake when the force changed by 0.2 m g
     "quick-dt4e-5-force": ("quick", None, 4e-5, FORCE_RULES, False),
-    # the other paper shapes at their scenes' fill dt (validation/scenes/paper-e*.toml), force rules
+    # the other paper shapes at their scenes' fill dt (cli/scenes/paper-e*.toml), force rules
     "quick-e1.21-force": ("quick", 1.21, 6.5e-5, FORCE_RULES, False),
     "quick-e3-force": ("quick", 3.0, 3.3e-5, FORCE_RULES, False),
     "quick-e4-force": ("quick", 4.0, 2.8e-5, FORCE_RULES, False),

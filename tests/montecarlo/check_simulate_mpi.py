@@ -16,7 +16,7 @@ import subprocess
 import sys
 
 ENV = dict(os.environ, OMP_WAIT_POLICY="passive")
-# Robust on a fresh CI machine (see tests/validation/check_ensemble.py): root allowed, local launch,
+# Robust on a fresh CI machine (see tests/cli/check_ensemble.py): root allowed, local launch,
 # shared memory only, no single-copy, no binding.
 MPI_ENV = dict(ENV, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_plm="isolated",
                OMPI_MCA_rmaps_base_oversubscribe="1", OMPI_MCA_btl="self,vader", OMPI_MCA_pml="ob1",

@@ -15,7 +15,7 @@ set_tests_properties(crash_and_resume_gives_the_uninterrupted_filling PROPERTIES
 # Unwritable folder, full disk, existing output, truncated/foreign/non-HDF5 input, for every command.
 add_test(NAME file_errors_name_the_file_and_leave_no_output
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/file_errors.py $<TARGET_FILE:janssen_cli_main>
-    ${CMAKE_CURRENT_BINARY_DIR}/file_errors ${PROJECT_SOURCE_DIR}/validation/scenes/tiny.toml)
+    ${CMAKE_CURRENT_BINARY_DIR}/file_errors ${PROJECT_SOURCE_DIR}/cli/scenes/tiny.toml)
 set_tests_properties(file_errors_name_the_file_and_leave_no_output PROPERTIES LABELS "reliability" TIMEOUT 900)
 
 # The fuzz targets' seed corpora and crash regressions (fuzz/), replayed without libFuzzer in every

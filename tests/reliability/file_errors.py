@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """File errors of `janssen fill`, `measure`, `estimate` and `moments` (docs/reliability.md).
 
-Usage: file_errors.py JANSSEN WORKDIR TINY_TOML  (TINY_TOML: validation/scenes/tiny.toml)
+Usage: file_errors.py JANSSEN WORKDIR TINY_TOML  (TINY_TOML: cli/scenes/tiny.toml)
 
 For each command, each of these must exit non-zero with a message naming the file, and leave no
 output (no target file, no temporary beside it), and an existing file untouched:

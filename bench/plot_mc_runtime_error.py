@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plot error against run time from mc_runtime_error_benchmark's CSV (Debian's python3-matplotlib).
 
-Usage: /usr/bin/python3 validation/plot_mc_runtime_error.py [bench/mc_runtime_error.csv] [docs/mc_runtime_error.png]
+Usage: /usr/bin/python3 bench/plot_mc_runtime_error.py [bench/mc_runtime_error.csv] [docs/mc_runtime_error.png]
 One panel per quantity (E S(10), Var S(10), Var M_0.5(5)); per solver (series-cv: control variate,
 series-rg: randomized truncation) a line of the mean standard
 error and markers of the RMSE measured over the replications, against the process CPU time of a

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""End-to-end checks of `janssen ensemble` on the tiny scene (tests/validation/CMakeLists.txt).
+"""End-to-end checks of `janssen ensemble` on the tiny scene (tests/cli/CMakeLists.txt).
 
 usage:
   check_ensemble.py local JANSSEN DIR

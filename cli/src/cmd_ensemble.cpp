@@ -59,7 +59,7 @@ fs::path figure_script() {
     const fs::path installed = exe.parent_path() / ".." / "share" / "janssen" / "ensemble_figures.py";
     if (fs::exists(installed, ec)) return installed;
   }
-  return fs::path(JANSSEN_SOURCE_DIR) / "validation" / "report" / "ensemble_figures.py";
+  return fs::path(JANSSEN_SOURCE_DIR) / "cli" / "report" / "ensemble_figures.py";
 }
 
 // Draws the figures with Debian's python; returns the PNG names present, or sets `note`.

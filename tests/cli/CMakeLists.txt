@@ -16,7 +16,7 @@ set_tests_properties(pipeline_tiny_scene_end_to_end PROPERTIES LABELS "validatio
   FIXTURES_SETUP pipeline_tiny)
 add_test(NAME pipeline_report_without_matplotlib
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_without_matplotlib.py
-    ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny ${PROJECT_SOURCE_DIR}/validation/report/make_report.py)
+    ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny ${PROJECT_SOURCE_DIR}/cli/report/make_report.py)
 set_tests_properties(pipeline_report_without_matplotlib PROPERTIES LABELS "validation;pipeline" TIMEOUT 120
   FIXTURES_REQUIRED pipeline_tiny)
 if(JANSSEN_LONG_TESTS)

@@ -7,7 +7,7 @@ target_link_libraries(closed_forms_benchmark PRIVATE janssen::core benchmark::be
 set_target_properties(closed_forms_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${JANSSEN_BENCH_DIR})
 janssen_warnings(closed_forms_benchmark)
 
-# Monte Carlo: run time against error (writes CSV; plot with validation/plot_mc_runtime_error.py)
+# Monte Carlo: run time against error (writes CSV; plot with bench/plot_mc_runtime_error.py)
 add_executable(mc_runtime_error_benchmark mc_runtime_error_benchmark.cpp)
 set_target_properties(mc_runtime_error_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${JANSSEN_BENCH_DIR})
 target_link_libraries(mc_runtime_error_benchmark PRIVATE janssen::core)

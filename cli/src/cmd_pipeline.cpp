@@ -188,7 +188,7 @@ fs::path report_script() {
   std::error_code ec;
   const fs::path installed = fs::path(self_executable()).parent_path() / ".." / "share" / "janssen" / "make_report.py";
   if (fs::exists(installed, ec)) return installed;
-  return fs::path(JANSSEN_SOURCE_DIR) / "validation" / "report" / "make_report.py";
+  return fs::path(JANSSEN_SOURCE_DIR) / "cli" / "report" / "make_report.py";
 }
 
 nlohmann::json read_json(const fs::path& path) {

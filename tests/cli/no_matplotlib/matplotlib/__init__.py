@@ -1,2 +1,2 @@
 # Stand-in that makes `import matplotlib` fail, to test the report on a machine without it.
-raise ImportError("matplotlib is hidden by tests/validation/no_matplotlib")
+raise ImportError("matplotlib is hidden by tests/cli/no_matplotlib")

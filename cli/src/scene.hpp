@@ -1,7 +1,7 @@
 #pragma once
 // Scenes: one TOML file describes a silo filling (silo, particles, material, drip protocol, engine
 // readings, measurements, outputs). Every key has a default (documented in the built-in scenes under
-// validation/scenes/ and in docs/hdf5.md); unknown keys, wrong types and out-of-range values are
+// cli/scenes/ and in docs/hdf5.md); unknown keys, wrong types and out-of-range values are
 // errors naming the key, the value and the file position.
 #include <cstdint>
 #include <string>
