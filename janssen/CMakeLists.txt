@@ -15,6 +15,12 @@ target_sources(janssen_core PRIVATE
   src/mc/grid.cpp
   src/mc/cvode.cpp
   src/mc/estimators.cpp
+  src/mc/path_runner.cpp
+  src/mc/rounds.cpp
+  src/mc/result_builder.cpp
+  src/mc/stored_samples.cpp
+  src/mc/streaming.cpp
+  src/mc/multilevel.cpp
 )
 add_library(janssen::core ALIAS janssen_core)
 set_target_properties(janssen_core PROPERTIES EXPORT_NAME core OUTPUT_NAME janssen_core)
