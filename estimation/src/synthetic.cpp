@@ -4,6 +4,7 @@
 #include <random>
 
 #include "janssen/check.hpp"
+#include "janssen/psi.hpp"
 
 namespace janssen::estimation {
 
@@ -41,7 +42,7 @@ SyntheticSilo synthetic_silo(const SyntheticSiloOptions& o) {
     const double Y = 0.5 * (gl + gr);
     // Exact cell update and cell mean of S for G = Y / d inside the cell:
     //   f = (1 - e^-Y) / Y (-> 1 at Y = 0), S_end = S f' ... written with expm1 for small Y.
-    const double f = Y > 0 ? -std::expm1(-Y) / Y : 1.0;                      // (1 - e^-Y) / Y
+    const double f = janssen::psi(Y, 1.0);                                    // (1 - e^-Y) / Y
     const double g = Y > 1e-8 ? (1 - f) / Y : 0.5 - Y / 6;                   // (1 - f) / Y
     const double S_next = S * std::exp(-Y) + d * f;
     const double S_bar = S * f + d * g;                                     // (1/d) int_cell S

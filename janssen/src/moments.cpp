@@ -16,6 +16,8 @@
 #include <limits>
 
 #include "janssen/check.hpp"
+#include "janssen/psi.hpp"
+#include "moment_chain.hpp"
 
 namespace janssen {
 
@@ -28,10 +30,8 @@ constexpr double kChainBelow = 2.0;
 // R_n > E S(inf)^n / 2.
 constexpr double kMomentForwardBelow = 3.0;
 constexpr int kMaxOrder = 8;
-constexpr int kMaxStates = kMaxOrder + 1;
-
-// psi(c, x) = (1 - exp(-c x)) / c, = x for c = 0.
-inline double psi(double c, double x) { return c > 0 ? -std::expm1(-c * x) / c : x; }
+constexpr int kMaxStates = detail::kMaxChainStates;
+using detail::chain_taylor;
 
 // exp(-(hi + lo) t) with the product (hi + lo) t formed to about 1e-19 relative, so that a
 // rate error of half an ulp is not amplified by a large t.
@@ -43,45 +43,10 @@ inline double exp_neg(double hi, double lo, double t) {
   return r - r * e;
 }
 
-// y = sum_m (t B)^m v / m!, the Taylor series of exp(t B) v, for the n x n lower-bidiagonal B
-// with diagonal b[j] >= 0 and sub-diagonal k[j] = B(j, j-1) >= 0 (k[0] unused), v >= 0. All
-// terms are >= 0. Stops once m >= n + t max(b) and every component's term is below 2^-56 of
-// its sum.
-template <class Real>
-void chain_taylor(int n, const Real* b, const Real* k, Real t, const Real* v, Real* y) {
-  Real term[kMaxStates];
-  Real bmax = 0;
-  for (int j = 0; j < n; ++j) {
-    term[j] = v[j];
-    y[j] = v[j];
-    bmax = std::max(bmax, b[j]);
-  }
-  const Real tol = Real(1.0 / 72057594037927936.0);  // 2^-56
-  const int m_min = n + static_cast<int>(t * bmax);
-  for (int m = 1; m < 100000; ++m) {
-    const Real c = t / m;
-    bool small = m >= m_min;
-    for (int j = n - 1; j >= 0; --j) {
-      term[j] = c * (j > 0 ? b[j] * term[j] + k[j] * term[j - 1] : b[j] * term[j]);
-      y[j] += term[j];
-      small = small && term[j] <= tol * y[j];
-    }
-    if (small) return;
-  }
-}
-
 void check_x(const char* fn, const char* name, double x) { check::positive(fn, name, x); }
 
-// Var S(x) by the chain on (1, E S, (E S)^2, V): diagonal -(0, P1, 2 P1, P2), couplings (1, 2, D).
-// Shifted by 2 P1 the diagonal is (2 P1, P1, 0, D) >= 0. Requires P1 x small (Taylor length).
-double variance_chain(const NoiseParameters& p, double x) {
-  const double b[4] = {2 * p.P1(), p.P1(), 0.0, p.D()};
-  const double k[4] = {0.0, 1.0, 2.0, p.D()};
-  const double v[4] = {1.0, 0.0, 0.0, 0.0};
-  double y[4];
-  chain_taylor(4, b, k, x, v, y);
-  return std::exp(-2 * p.P1() * x) * y[3];
-}
+// Var S(x) by the chain (moment_chain.hpp). Requires P1 x small (Taylor length).
+double variance_chain(const NoiseParameters& p, double x) { return detail::variance_chain(p.P1(), p.D(), x); }
 
 // The pieces of the D-form at depth x, each from one exp/expm1:
 // e1 = e^{-P1 x}, e21 = e^{-P21 x}, e^{-P2 x} = e1 e21, psi(P2, x), psi(P21, x), psi(D, x).

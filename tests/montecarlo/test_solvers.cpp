@@ -13,6 +13,7 @@
 #include "janssen/mc/grid.hpp"
 #include "janssen/mc/jump_series.hpp"
 #include "janssen/random_streams.hpp"
+#include "../janssen/reference_table.hpp"
 
 using namespace janssen;
 using namespace janssen::mc;
@@ -77,6 +78,27 @@ TEST_CASE("series: subordinator moment helpers reproduce the 40-digit mean and v
     const auto p = NoiseParameters::from_kappa_lambda(r.kappa, r.lambda);
     CHECK(std::abs(subordinator_mean(p.P1(), r.x) / r.mean - 1) < 1e-13);
     CHECK(std::abs(subordinator_variance(p.P1(), p.P2(), p.D(), r.x) / r.var - 1) < 1e-13);
+  }
+}
+
+// The variance for P1 x < 1 is a sum of nonnegative terms (no m2 - m1^2 cancellation, which lost
+// all digits at small D x); the D-form above has at most a few ulps of rounding.
+TEST_CASE("series: the subordinator variance is within 8 eps of the 40-digit tables at every point",
+          "[janssen][montecarlo]") {
+  for (const char* file : {"ref_public.csv", "ref_branches.csv", "ref_random.csv"}) {
+    janssen_test::ErrorStats small_x, large_x;  // P1 x < 1 (moment chain), >= 1 (D-form)
+    for (const auto& r : janssen_test::read_table(file)) {
+      const auto p = NoiseParameters::from_kappa_lambda(r.at("kappa"), r.at("lambda"));
+      if (p.deterministic()) continue;
+      const double x = r.at("x");
+      (p.P1() * x < 1 ? small_x : large_x)
+          .add(subordinator_variance(p.P1(), p.P2(), p.D(), x), r.at("var"), janssen_test::describe(r));
+    }
+    INFO(small_x.summary(std::string(file) + " P1 x < 1"));
+    INFO(large_x.summary(std::string(file) + " P1 x >= 1"));
+    CHECK(small_x.count > 0);
+    CHECK(small_x.peak <= 8);
+    CHECK(large_x.peak <= 8);
   }
 }
 
@@ -361,6 +383,13 @@ TEST_CASE("cvode: a SUNDIALS failure throws SolverError with the flag name and t
   } catch (const SolverError& e) {
     CHECK(e.flag_name() == "kappa_profile");
     CHECK(e.depth() >= 2.0);
+  }
+  // The one numerical-error type of janssen::core catches it too, with the same flag.
+  try {
+    bad.solve_path(*ws2, 1, 0, out);
+    FAIL("no exception");
+  } catch (const janssen::NumericalError& e) {
+    CHECK(e.flag() == "kappa_profile");
   }
 }
 

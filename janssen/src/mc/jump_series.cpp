@@ -5,19 +5,17 @@
 #include <stdexcept>
 
 #include <boost/math/special_functions/log1p.hpp>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "janssen/check.hpp"
 #include "janssen/mc/random.hpp"
+#include "janssen/psi.hpp"
 #include "janssen/random_streams.hpp"
+#include "../moment_chain.hpp"
 
 namespace janssen::mc {
 
 namespace {
 constexpr const char* kFn = "janssen::mc::JumpSeriesSolver";
-
-// psi(c, x) = (1 - exp(-c x)) / c, x when c == 0.
-double psi(double c, double x) { return c == 0 ? x : -std::expm1(-c * x) / c; }
 }  // namespace
 
 double subordinator_mean(double P1, double x) { return psi(P1, x); }
@@ -30,13 +28,7 @@ double subordinator_variance(double P1, double P2, double D, double x) {
                      (psi(P2, x) - 2 * std::exp(-P1 * x) * psi(P21, x) + std::exp(-P2 * x) * psi(D, x));
     return v > 0 ? v : 0;
   }
-  // (1, M1, M2)' = A (1, M1, M2): M1' = 1 - P1 M1, M2' = 2 M1 - P2 M2.
-  Eigen::Matrix3d A;
-  A << 0, 0, 0, 1, -P1, 0, 0, 2, -P2;
-  const Eigen::Matrix3d E = (A * x).exp();
-  const double m1 = E(1, 0), m2 = E(2, 0);
-  const double v = m2 - m1 * m1;
-  return v > 0 ? v : 0;
+  return detail::variance_chain(P1, D, x);
 }
 
 void JumpSeriesOptions::validate() const {
@@ -136,8 +128,7 @@ inline double advance(double S, double dx, double c) {
 // Compound Poisson jumps in depth order: spacing -log(U1) / rate, mark W ~ U(0, 1),
 // keep = exp(-J), J = exp(-ell W) (-log U2) / lambda. Made in batches: the uniforms first, then
 // the independent logs and exps (pipelined). Uniforms are (k + 1/2) 2^-32 from both 32-bit
-// halves of each Philox word (half the Philox calls of 53-bit uniforms; 18 % less CPU per path
-// measured): -log U <= 22.9, so the Exp(1) spacings and sizes lose their tail beyond
+// halves of each Philox word: -log U <= 22.9, so the Exp(1) spacings and sizes lose their tail beyond
 // probability 2^-33 per draw (a change in law of about 2e-8 per path of 100 jumps).
 class JumpStream {
  public:

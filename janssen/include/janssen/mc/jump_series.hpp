@@ -78,8 +78,8 @@ class JumpSeriesSolver : public PathSolver {
 
 // Moments of S(x) for a subordinator with Laplace exponents P1 = Phi(1), P2 = Phi(2),
 // D = 2 P1 - P2 >= 0 given separately (for accuracy): mean psi(P1, x), variance by the D-form
-// of eq 11 when P1 x >= 1, else from the exact moment ODE (exp of a 3x3 matrix). Used for the
-// truncated processes; relative accuracy about eps / (D x) at small x.
+// of eq 11 when P1 x >= 1, else by the moment chain of janssen::variance (a sum of nonnegative
+// terms: no cancellation at small x). Used for the truncated processes.
 double subordinator_mean(double P1, double x);
 double subordinator_variance(double P1, double P2, double D, double x);
 

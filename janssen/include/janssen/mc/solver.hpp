@@ -5,22 +5,23 @@
 // for one path. Path `path` of a run keyed by `seed` always draws the same random numbers.
 #include <cstdint>
 #include <memory>
-#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "janssen/numerical_error.hpp"
 
 namespace janssen::mc {
 
-// Numerical failure inside a path solver: carries the failing routine's flag name and the depth.
-class SolverError : public std::runtime_error {
+// Numerical failure inside a path solver: a NumericalError with the depth where it happened.
+class SolverError : public NumericalError {
  public:
   SolverError(const std::string& message, std::string flag_name, double depth)
-      : std::runtime_error(message), flag_name_(std::move(flag_name)), depth_(depth) {}
-  const std::string& flag_name() const { return flag_name_; }
+      : NumericalError(std::move(flag_name), message), depth_(depth) {}
+  const std::string& flag_name() const { return flag(); }
   double depth() const { return depth_; }
 
  private:
-  std::string flag_name_;
   double depth_;
 };
 
