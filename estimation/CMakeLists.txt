@@ -11,6 +11,7 @@ add_library(janssen_estimation
   src/synthetic.cpp
   src/predictions.cpp
   src/procedure.cpp
+  src/ensemble.cpp
 )
 add_library(janssen::estimation ALIAS janssen_estimation)
 set_target_properties(janssen_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME janssen_estimation)
@@ -19,7 +20,7 @@ target_include_directories(janssen_estimation PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(janssen_estimation
   PUBLIC janssen::core
-  PRIVATE Boost::headers GSL::gsl Eigen3::Eigen)
+  PRIVATE Boost::headers GSL::gsl Eigen3::Eigen fmt::fmt)
 janssen_warnings(janssen_estimation)
 install(TARGETS janssen_estimation EXPORT JanssenTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

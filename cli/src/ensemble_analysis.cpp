@@ -6,16 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "ensemble.hpp"
 #include "estimate_csv.hpp"
-#include "janssen/estimation/moving_average.hpp"
-#include "janssen/estimation/predictions.hpp"
 #include "janssen/md/state_io.hpp"
 
 namespace janssen::cli {
@@ -25,29 +21,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double mean_of(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return s / double(v.size());
-}
-
-double sd_of(const std::vector<double>& v, double m) {
-  if (v.size() < 2) return kNaN;
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / double(v.size() - 1));
-}
-
-// S at x from the piecewise-linear interpolation of the sections (x inside their range).
-double interpolate(const estimation::CrossSections& s, double x) {
-  const auto it = std::lower_bound(s.x.begin(), s.x.end(), x);
-  if (it == s.x.end()) return s.S.back();
-  const std::size_t j = std::size_t(it - s.x.begin());
-  if (j == 0 || *it == x) return s.S[j];
-  const double t = (x - s.x[j - 1]) / (s.x[j] - s.x[j - 1]);
-  return s.S[j - 1] + t * (s.S[j] - s.S[j - 1]);
-}
 
 std::string num(double v) { return std::isfinite(v) ? format_double(v) : std::string("nan"); }
 
@@ -61,108 +34,23 @@ void write_text(const fs::path& path, const std::function<void(std::ostream&)>& 
   write_file_atomically(path, true, body);
 }
 
-const char* const kParameters[] = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha"};
+const std::vector<std::string> kParameters = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha"};
 
 struct Realization {
   int index = 0;
   std::uint64_t seed = 0;
   nlohmann::json estimates;
-  bool estimated = false;
-  estimation::WallContacts wall;
-  estimation::CrossSections sections;
   md::Measurement measurement;
   bool relaxed = false;
 };
 
-}  // namespace
-
-PooledEstimate pool_estimates(const std::string& name, const std::vector<double>& values, const std::vector<double>& se) {
-  PooledEstimate p;
-  p.name = name;
-  std::vector<double> v, s;
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (std::isfinite(values[i])) {
-      v.push_back(values[i]);
-      s.push_back(i < se.size() ? se[i] : kNaN);
-    }
-  p.n = int(v.size());
-  p.mean = p.sd = p.se = p.rms_within_se = p.cochran_q = p.cochran_p = kNaN;
-  if (v.empty()) return p;
-  p.mean = mean_of(v);
-  p.sd = sd_of(v, p.mean);
-  p.se = p.sd / std::sqrt(double(p.n));
-  double s2 = 0;
-  int ns = 0;
-  bool all_se = true;
-  for (double e : s) {
-    if (std::isfinite(e) && e > 0) {
-      s2 += e * e;
-      ++ns;
-    } else {
-      all_se = false;
-    }
-  }
-  if (ns > 0) p.rms_within_se = std::sqrt(s2 / ns);
-  if (p.n >= 2 && all_se) {
-    double sw = 0, swx = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      sw += 1 / (s[i] * s[i]);
-      swx += v[i] / (s[i] * s[i]);
-    }
-    const double mw = swx / sw;
-    double q = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) q += (v[i] - mw) * (v[i] - mw) / (s[i] * s[i]);
-    p.cochran_q = q;
-    p.cochran_p = boost::math::cdf(boost::math::complement(boost::math::chi_squared_distribution<double>(p.n - 1), q));
-  }
-  return p;
-}
-
-DepthTest depth_test(double x, const std::vector<double>& samples, double model_mean, double model_sd) {
-  if (samples.size() < 2)
-    throw std::invalid_argument(fmt::format("depth_test: samples.size() = {}: expected >= 2", samples.size()));
-  if (!(std::isfinite(model_sd) && model_sd > 0) || !std::isfinite(model_mean))
-    throw std::invalid_argument(fmt::format("depth_test: model_sd = {}, model_mean = {}: expected finite, sd > 0",
-                                            model_sd, model_mean));
-  DepthTest t;
-  t.x = x;
-  t.n = int(samples.size());
-  t.mean = mean_of(samples);
-  t.sd = sd_of(samples, t.mean);
-  t.model_mean = model_mean;
-  t.model_sd = model_sd;
-  t.z = (t.mean - model_mean) / (model_sd / std::sqrt(double(t.n)));
-  t.z_p = 2 * boost::math::cdf(boost::math::complement(boost::math::normal_distribution<double>(), std::abs(t.z)));
-  t.chi2 = (t.n - 1) * t.sd * t.sd / (model_sd * model_sd);
-  const boost::math::chi_squared_distribution<double> chi(t.n - 1);
-  const double lower = boost::math::cdf(chi, t.chi2), upper = boost::math::cdf(boost::math::complement(chi, t.chi2));
-  t.chi2_p = std::min(1.0, 2 * std::min(lower, upper));
-  return t;
-}
-
-void EnsembleAnalysisOptions::validate() const {
-  auto positive = [](const char* field, double v) {
-    if (!(std::isfinite(v) && v > 0))
-      throw std::invalid_argument(fmt::format("EnsembleAnalysisOptions::validate: {} = {}: expected finite > 0", field, v));
-  };
-  positive("h", h);
-  positive("grid", grid);
-  if (!(std::isfinite(bottom_layer) && bottom_layer >= 0))
-    throw std::invalid_argument(fmt::format("EnsembleAnalysisOptions::validate: bottom_layer = {}: expected finite >= 0", bottom_layer));
-  if (!(step_fraction > 0 && step_fraction <= 1))
-    throw std::invalid_argument(fmt::format("EnsembleAnalysisOptions::validate: step_fraction = {}: expected in (0, 1]", step_fraction));
-  if (!(alpha > 0 && alpha < 1))
-    throw std::invalid_argument(fmt::format("EnsembleAnalysisOptions::validate: alpha = {}: expected in (0, 1)", alpha));
-}
-
-EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int count, const EnsembleAnalysisOptions& opt) {
-  opt.validate();
-  EnsembleSummary sum;
-  std::vector<Realization> reals;
+// The complete realizations of DIR as ensemble members (and their files' scalars), the missing ones in `missing`.
+void read_realizations(const fs::path& out, const Scene& base, int count, std::vector<Realization>& reals,
+                       std::vector<estimation::EnsembleMember>& members, std::vector<int>& missing) {
   for (int i = 0; i < count; ++i) {
     const fs::path dir = realization_dir(out, i);
     if (!fs::exists(dir / "estimates.json") || !fs::exists(dir / "section.csv") || !fs::exists(dir / "profiles.h5")) {
-      sum.missing.push_back(i);
+      missing.push_back(i);
       continue;
     }
     Realization r;
@@ -176,234 +64,182 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
         throw std::runtime_error((dir / "estimates.json").string() + ": not valid JSON: " + e.what());
       }
     }
-    r.estimated = r.estimates.value("termination", std::string("failure")) != "failure";
+    estimation::EnsembleMember m;
+    m.label = realization_label(i);
+    m.estimated = r.estimates.value("termination", std::string("failure")) != "failure";
+    for (const std::string& p : kParameters) {
+      m.value.push_back(json_or_nan(r.estimates, p));
+      m.se.push_back(json_or_nan(r.estimates, p + "_se"));
+    }
     // The tables as measured, not validated: a slightly negative S near the top (which makes
     // `janssen estimate` refuse the realization) still belongs to the S(x) functions.
     EstimationInput in = read_profiles_input(dir / "profiles.h5");
-    r.wall = std::move(in.wall);
-    r.sections = std::move(in.sections);
+    m.wall = std::move(in.wall);
+    m.sections = std::move(in.sections);
     r.measurement = md::read_profiles((dir / "profiles.h5").string()).measurement;
     r.relaxed = md::read_filling((dir / "filling.h5").string()).progress.relaxed;
-    if (r.sections.x.empty()) throw std::runtime_error((dir / "section.csv").string() + ": no cross-sections");
+    if (m.sections.x.empty()) throw std::runtime_error((dir / "section.csv").string() + ": no cross-sections");
     reals.push_back(std::move(r));
+    members.push_back(std::move(m));
   }
-  if (reals.empty()) throw std::runtime_error("janssen ensemble: no complete realization in " + out.string());
-  sum.realizations = int(reals.size());
-  for (const auto& r : reals) {
-    sum.estimated += r.estimated ? 1 : 0;
-    if (!r.estimated) sum.unestimated.emplace_back(r.index, r.estimates.value("message", std::string("no estimates")));
-  }
+}
 
-  // Pooled estimates.
-  for (const char* name : kParameters) {
-    std::vector<double> v, s;
-    for (const auto& r : reals) {
-      v.push_back(r.estimated ? json_or_nan(r.estimates, name) : kNaN);
-      s.push_back(r.estimated ? json_or_nan(r.estimates, std::string(name) + "_se") : kNaN);
-    }
-    sum.pooled.push_back(pool_estimates(name, v, s));
-  }
-  const double kappa_K = sum.pooled[0].mean, I_K = sum.pooled[1].mean, mu_m = sum.pooled[2].mean,
-               mu_I = sum.pooled[3].mean;
-  const bool have_model = std::isfinite(kappa_K) && kappa_K > 0 && std::isfinite(I_K) && I_K >= 0 &&
-                          std::isfinite(mu_m) && mu_m > 0 && std::isfinite(mu_I) && mu_I >= 0;
+double member_value(const estimation::EnsembleMember& m, std::size_t q) { return m.estimated ? m.value[q] : kNaN; }
+double member_se(const estimation::EnsembleMember& m, std::size_t q) { return m.estimated ? m.se[q] : kNaN; }
 
-  // Common depth range and grids.
-  sum.x_lo = -std::numeric_limits<double>::infinity();
-  sum.x_hi = std::numeric_limits<double>::infinity();
-  for (const auto& r : reals) {
-    sum.x_lo = std::max(sum.x_lo, r.sections.x.front());
-    sum.x_hi = std::min(sum.x_hi, r.sections.x.back());
-  }
-  std::vector<double> xs;
-  for (long k = std::max(1L, long(std::ceil(sum.x_lo / opt.grid - 1e-9))); double(k) * opt.grid <= sum.x_hi + 1e-9 * opt.grid; ++k)
-    xs.push_back(double(k) * opt.grid);
-  std::vector<std::vector<double>> S(reals.size());  // [realization][x]
-  for (std::size_t r = 0; r < reals.size(); ++r)
-    for (double x : xs) S[r].push_back(interpolate(reals[r].sections, std::min(x, sum.x_hi)));
-
-  estimation::Predictions model_S;
-  if (have_model && !xs.empty()) model_S = estimation::predict(kappa_K, I_K, mu_m, mu_I, xs, opt.h);
-
-  // Windowed K S and K on common window starts.
-  // A realization whose data moving_averages refuses (e.g. S < 0 in a section) is left out of them.
-  std::vector<estimation::WindowSeries> windows;
-  std::vector<int> window_index;  // realization index of each entry of windows
-  std::string window_note;
-  if (sum.x_hi - sum.x_lo >= opt.h) {
-    estimation::MovingAverageOptions mo;
-    mo.x_begin = sum.x_lo;
-    mo.x_end = sum.x_hi;
-    mo.step_fraction = opt.step_fraction;
-    for (const auto& r : reals) {
-      try {
-        windows.push_back(estimation::moving_averages(r.wall, r.sections, opt.h, mo));
-        window_index.push_back(r.index);
-      } catch (const std::exception& e) {
-        window_note += (window_note.empty() ? "" : "; ") + realization_label(r.index) +
-                       " left out of the K S and K functions: " + e.what();
-      }
-    }
-    if (windows.empty()) window_note = "no K S and K functions: " + window_note;
-  } else {
-    window_note = fmt::format("no K S and K functions: common depth range [{:.3g}, {:.3g}] shorter than h = {}",
-                              sum.x_lo, sum.x_hi, opt.h);
-  }
-  std::vector<double> wx;  // window starts
-  if (!windows.empty()) {
-    std::size_t nw = windows[0].size();
-    for (const auto& w : windows) nw = std::min(nw, w.size());
-    wx.assign(windows[0].x_begin.begin(), windows[0].x_begin.begin() + long(nw));
-  }
-  std::vector<double> wx_pos;
-  for (double x : wx) wx_pos.push_back(std::max(x, 1e-12));
-  estimation::Predictions model_W;
-  if (have_model && !wx.empty()) model_W = estimation::predict(kappa_K, I_K, mu_m, mu_I, wx_pos, opt.h);
-
-  // Consistency tests at x = 1, 2, ... <= x_hi - bottom_layer (else the grid point nearest the
-  // middle of [x_lo, max(x_lo, x_hi - bottom_layer)]).
-  std::vector<std::size_t> test_idx;
-  const double x_test_max = sum.x_hi - opt.bottom_layer;
-  for (std::size_t k = 0; k < xs.size(); ++k)
-    if (std::abs(xs[k] - std::round(xs[k])) < 1e-9 && xs[k] >= 1 && xs[k] <= x_test_max + 1e-9) test_idx.push_back(k);
-  if (test_idx.empty() && !xs.empty()) {
-    const double mid = 0.5 * (sum.x_lo + std::max(sum.x_lo, x_test_max));
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < xs.size(); ++k)
-      if (std::abs(xs[k] - mid) < std::abs(xs[best] - mid)) best = k;
-    test_idx.push_back(best);
-  }
-  if (reals.size() < 2) {
-    sum.note = "fewer than 2 realizations: no between-realization spread";
-  } else if (!have_model) {
-    sum.note = "no pooled estimate of every parameter (kappa_K, I_K, mu_m, mu_I): no model to test against";
-  } else {
-    for (std::size_t k : test_idx) {
-      std::vector<double> samples;
-      for (const auto& row : S) samples.push_back(row[k]);
-      if (model_S.S_sd[k] > 0) sum.tests.push_back(depth_test(xs[k], samples, model_S.S_mean[k], model_S.S_sd[k]));
-    }
-    if (!sum.tests.empty()) {
-      sum.tested = true;
-      for (const auto& t : sum.tests) sum.min_p = std::min({sum.min_p, t.z_p, t.chi2_p});
-      sum.consistent = sum.min_p >= opt.alpha / (2.0 * double(sum.tests.size()));
-    } else {
-      sum.note = "the model's Var S is 0 at every test depth";
-    }
-  }
-  if (!window_note.empty()) sum.note += (sum.note.empty() ? "" : "; ") + window_note;
-
-  // Files.
+void write_realizations_csv(const fs::path& out, const std::vector<Realization>& reals,
+                            const std::vector<estimation::EnsembleMember>& members) {
   write_text(out / "realizations.csv", [&](std::ostream& os) {
     os << "realization,seed,estimated,relaxed,particles,fill_height_over_R,packing_fraction,wall_share,floor_share";
-    for (const char* p : kParameters) os << ',' << p << ',' << p << "_se";
+    for (const std::string& p : kParameters) os << ',' << p << ',' << p << "_se";
     os << '\n';
-    for (const auto& r : reals) {
+    for (std::size_t i = 0; i < reals.size(); ++i) {
+      const auto& r = reals[i];
       const auto& m = r.measurement;
-      os << r.index << ',' << r.seed << ',' << (r.estimated ? 1 : 0) << ',' << (r.relaxed ? 1 : 0) << ',' << m.particles
-         << ',' << num(m.top_height / m.half_width) << ',' << num(m.packing_fraction) << ','
+      os << r.index << ',' << r.seed << ',' << (members[i].estimated ? 1 : 0) << ',' << (r.relaxed ? 1 : 0) << ','
+         << m.particles << ',' << num(m.top_height / m.half_width) << ',' << num(m.packing_fraction) << ','
          << num((m.wall_shear_left + m.wall_shear_right) / m.total_weight) << ',' << num(m.floor_load / m.total_weight);
-      for (const char* p : kParameters)
-        os << ',' << num(r.estimated ? json_or_nan(r.estimates, p) : kNaN) << ','
-           << num(r.estimated ? json_or_nan(r.estimates, std::string(p) + "_se") : kNaN);
+      for (std::size_t q = 0; q < kParameters.size(); ++q)
+        os << ',' << num(member_value(members[i], q)) << ',' << num(member_se(members[i], q));
       os << '\n';
     }
   });
+}
+
+void write_pooled_csv(const fs::path& out, const estimation::EnsembleAnalysis& a) {
   write_text(out / "pooled.csv", [&](std::ostream& os) {
     os << "parameter,n,mean,sd,se,rms_within_se,cochran_q,cochran_p\n";
-    for (const auto& p : sum.pooled)
+    for (const auto& p : a.pooled)
       os << p.name << ',' << p.n << ',' << num(p.mean) << ',' << num(p.sd) << ',' << num(p.se) << ','
          << num(p.rms_within_se) << ',' << num(p.cochran_q) << ',' << num(p.cochran_p) << '\n';
   });
-  auto column = [](const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : kNaN; };
-  std::vector<double> S_mean(xs.size()), S_sd(xs.size());
+}
+
+double column(const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : kNaN; }
+
+// functions_S.csv, functions_windows.csv, profiles_S.csv, profiles_windows.csv.
+void write_functions(const fs::path& out, const estimation::EnsembleAnalysis& a,
+                     const std::vector<Realization>& reals, const EnsembleAnalysisOptions& opt) {
+  const auto& xs = a.x;
   write_text(out / "functions_S.csv", [&](std::ostream& os) {
     os << "x,n,mean,sd,model_mean,model_sd\n";
-    for (std::size_t k = 0; k < xs.size(); ++k) {
-      std::vector<double> v;
-      for (const auto& row : S) v.push_back(row[k]);
-      S_mean[k] = mean_of(v);
-      S_sd[k] = sd_of(v, S_mean[k]);
-      os << num(xs[k]) << ',' << v.size() << ',' << num(S_mean[k]) << ',' << num(S_sd[k]) << ','
-         << num(column(model_S.S_mean, k)) << ',' << num(column(model_S.S_sd, k)) << '\n';
-    }
+    for (std::size_t k = 0; k < xs.size(); ++k)
+      os << num(xs[k]) << ',' << a.S.size() << ',' << num(a.S_function.mean[k]) << ',' << num(a.S_function.sd[k]) << ','
+         << num(column(a.model_S.S_mean, k)) << ',' << num(column(a.model_S.S_sd, k)) << '\n';
   });
+  const estimation::EnsembleWindows& w = a.windows;
   write_text(out / "functions_windows.csv", [&](std::ostream& os) {
     os << "x_begin,x,n,KS_mean,KS_sd,KS_model_mean,KS_model_sd,K_mean,K_sd,K_model_mean,K_model_sd\n";
-    for (std::size_t k = 0; k < wx.size(); ++k) {
-      std::vector<double> ks, kk;
-      for (const auto& w : windows) {
-        ks.push_back(w.normal[k]);
-        kk.push_back(w.K[k]);
-      }
-      const double mks = mean_of(ks), mkk = mean_of(kk);
-      os << num(wx[k]) << ',' << num(wx[k] + opt.h / 2) << ',' << ks.size() << ',' << num(mks) << ',' << num(sd_of(ks, mks)) << ','
-         << num(column(model_W.normal_mean, k)) << ',' << num(column(model_W.normal_sd, k)) << ',' << num(mkk) << ','
-         << num(sd_of(kk, mkk)) << ',' << num(column(model_W.K_mean, k)) << ',' << num(column(model_W.K_sd, k)) << '\n';
-    }
+    for (std::size_t k = 0; k < w.x_begin.size(); ++k)
+      os << num(w.x_begin[k]) << ',' << num(w.x_begin[k] + opt.h / 2) << ',' << w.series.size() << ','
+         << num(w.KS.mean[k]) << ',' << num(w.KS.sd[k]) << ',' << num(column(w.model.normal_mean, k)) << ','
+         << num(column(w.model.normal_sd, k)) << ',' << num(w.K.mean[k]) << ',' << num(w.K.sd[k]) << ','
+         << num(column(w.model.K_mean, k)) << ',' << num(column(w.model.K_sd, k)) << '\n';
   });
   write_text(out / "profiles_S.csv", [&](std::ostream& os) {
     os << "realization,x,S\n";
     for (std::size_t r = 0; r < reals.size(); ++r)
-      for (std::size_t k = 0; k < xs.size(); ++k) os << reals[r].index << ',' << num(xs[k]) << ',' << num(S[r][k]) << '\n';
+      for (std::size_t k = 0; k < xs.size(); ++k) os << reals[r].index << ',' << num(xs[k]) << ',' << num(a.S[r][k]) << '\n';
   });
   write_text(out / "profiles_windows.csv", [&](std::ostream& os) {
     os << "realization,x,KS,K\n";
-    for (std::size_t r = 0; r < windows.size(); ++r)
-      for (std::size_t k = 0; k < wx.size(); ++k)
-        os << window_index[r] << ',' << num(wx[k] + opt.h / 2) << ',' << num(windows[r].normal[k]) << ','
-           << num(windows[r].K[k]) << '\n';
+    for (std::size_t r = 0; r < w.series.size(); ++r)
+      for (std::size_t k = 0; k < w.x_begin.size(); ++k)
+        os << reals[w.members[r]].index << ',' << num(w.x_begin[k] + opt.h / 2) << ',' << num(w.series[r].normal[k])
+           << ',' << num(w.series[r].K[k]) << '\n';
   });
+}
+
+void write_consistency_csv(const fs::path& out, const estimation::EnsembleAnalysis& a) {
   write_text(out / "consistency.csv", [&](std::ostream& os) {
     os << "x,n,mean,sd,model_mean,model_sd,z,z_p,chi2,chi2_p\n";
-    for (const auto& t : sum.tests)
+    for (const auto& t : a.tests)
       os << num(t.x) << ',' << t.n << ',' << num(t.mean) << ',' << num(t.sd) << ',' << num(t.model_mean) << ','
          << num(t.model_sd) << ',' << num(t.z) << ',' << num(t.z_p) << ',' << num(t.chi2) << ',' << num(t.chi2_p) << '\n';
   });
+}
 
+nlohmann::json tests_json(const std::vector<DepthTest>& tests) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& t : tests)
+    j.push_back({{"x", t.x}, {"n", t.n}, {"mean", jnum(t.mean)}, {"sd", jnum(t.sd)}, {"model_mean", jnum(t.model_mean)},
+                 {"model_sd", jnum(t.model_sd)}, {"z", jnum(t.z)}, {"z_p", jnum(t.z_p)}, {"chi2", jnum(t.chi2)},
+                 {"chi2_p", jnum(t.chi2_p)}});
+  return j;
+}
+
+void write_ensemble_json(const fs::path& out, const Scene& base, int count, const estimation::EnsembleAnalysis& a,
+                         const std::vector<Realization>& reals, const std::vector<estimation::EnsembleMember>& members,
+                         const std::vector<int>& missing, const EnsembleAnalysisOptions& opt) {
   nlohmann::json j;
   j["scene"] = base.name;
   j["scene_seed"] = base.fill.seed;
   j["realizations_requested"] = count;
-  j["realizations_complete"] = sum.realizations;
-  j["realizations_estimated"] = sum.estimated;
-  j["missing"] = sum.missing;
+  j["realizations_complete"] = a.members;
+  j["realizations_estimated"] = a.estimated;
+  j["missing"] = missing;
   j["seed_rule"] = "seed_i = Philox4x64-10(key = {scene seed, 0x454E53454D424C45}, counter = {i, 0, 0, 0})[0] >> 1";
   j["realizations"] = nlohmann::json::array();
-  for (const auto& r : reals) {
+  for (std::size_t i = 0; i < reals.size(); ++i) {
+    const auto& r = reals[i];
     nlohmann::json e;
     e["index"] = r.index;
     e["seed"] = r.seed;
-    e["estimated"] = r.estimated;
+    e["estimated"] = members[i].estimated;
     e["relaxed"] = r.relaxed;
-    for (const char* p : kParameters) {
-      e[p] = jnum(r.estimated ? json_or_nan(r.estimates, p) : kNaN);
-      e[std::string(p) + "_se"] = jnum(r.estimated ? json_or_nan(r.estimates, std::string(p) + "_se") : kNaN);
+    for (std::size_t q = 0; q < kParameters.size(); ++q) {
+      e[kParameters[q]] = jnum(member_value(members[i], q));
+      e[kParameters[q] + "_se"] = jnum(member_se(members[i], q));
     }
-    if (!r.estimated) e["message"] = r.estimates.value("message", std::string());
+    if (!members[i].estimated) e["message"] = r.estimates.value("message", std::string());
     j["realizations"].push_back(e);
   }
-  for (const auto& p : sum.pooled)
+  for (const auto& p : a.pooled)
     j["pooled"][p.name] = {{"n", p.n}, {"mean", jnum(p.mean)}, {"sd", jnum(p.sd)}, {"se", jnum(p.se)},
                            {"rms_within_se", jnum(p.rms_within_se)}, {"cochran_q", jnum(p.cochran_q)},
                            {"cochran_p", jnum(p.cochran_p)}};
-  j["depth_range"] = {jnum(sum.x_lo), jnum(sum.x_hi)};
+  j["depth_range"] = {jnum(a.x_lo), jnum(a.x_hi)};
   j["window_h"] = opt.h;
   j["bottom_layer"] = opt.bottom_layer;
-  nlohmann::json tests = nlohmann::json::array();
-  for (const auto& t : sum.tests)
-    tests.push_back({{"x", t.x}, {"n", t.n}, {"mean", jnum(t.mean)}, {"sd", jnum(t.sd)}, {"model_mean", jnum(t.model_mean)},
-                     {"model_sd", jnum(t.model_sd)}, {"z", jnum(t.z)}, {"z_p", jnum(t.z_p)}, {"chi2", jnum(t.chi2)},
-                     {"chi2_p", jnum(t.chi2_p)}});
-  j["consistency"] = {{"tests", tests},
+  j["consistency"] = {{"tests", tests_json(a.tests)},
                       {"false_alarm_rate", opt.alpha},
-                      {"per_test_level", sum.tests.empty() ? nlohmann::json(nullptr)
-                                                           : nlohmann::json(opt.alpha / (2.0 * double(sum.tests.size())))},
-                      {"tested", sum.tested},
-                      {"consistent", sum.tested ? nlohmann::json(sum.consistent) : nlohmann::json(nullptr)},
-                      {"min_p", sum.tested ? jnum(sum.min_p) : nlohmann::json(nullptr)},
-                      {"note", sum.note}};
+                      {"per_test_level", a.tests.empty() ? nlohmann::json(nullptr)
+                                                         : nlohmann::json(opt.alpha / (2.0 * double(a.tests.size())))},
+                      {"tested", a.tested},
+                      {"consistent", a.tested ? nlohmann::json(a.consistent) : nlohmann::json(nullptr)},
+                      {"min_p", a.tested ? jnum(a.min_p) : nlohmann::json(nullptr)},
+                      {"note", a.note}};
   write_text(out / "ensemble.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
+}
+
+}  // namespace
+
+EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int count, const EnsembleAnalysisOptions& opt) {
+  opt.validate();
+  EnsembleSummary sum;
+  std::vector<Realization> reals;
+  std::vector<estimation::EnsembleMember> members;
+  read_realizations(out, base, count, reals, members, sum.missing);
+  if (reals.empty()) throw std::runtime_error("janssen ensemble: no complete realization in " + out.string());
+  const estimation::EnsembleAnalysis a = estimation::analyse_ensemble(members, kParameters, opt);
+  for (std::size_t i = 0; i < reals.size(); ++i)
+    if (!members[i].estimated)
+      sum.unestimated.emplace_back(reals[i].index, reals[i].estimates.value("message", std::string("no estimates")));
+  write_realizations_csv(out, reals, members);
+  write_pooled_csv(out, a);
+  write_functions(out, a, reals, opt);
+  write_consistency_csv(out, a);
+  write_ensemble_json(out, base, count, a, reals, members, sum.missing, opt);
+  sum.realizations = a.members;
+  sum.estimated = a.estimated;
+  sum.pooled = a.pooled;
+  sum.tests = a.tests;
+  sum.x_lo = a.x_lo;
+  sum.x_hi = a.x_hi;
+  sum.tested = a.tested;
+  sum.consistent = a.consistent;
+  sum.min_p = a.min_p;
+  sum.note = a.note;
   return sum;
 }
 
