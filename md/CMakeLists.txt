@@ -4,6 +4,10 @@ add_library(janssen_md
   src/options.cpp
   src/walls.cpp
   src/system.cpp
+  src/neighbours.cpp
+  src/forces.cpp
+  src/activity.cpp
+  src/integrate.cpp
 )
 add_library(janssen::md ALIAS janssen_md)
 # silo: the filling protocol, measurements and HDF5 state files (issue 6)

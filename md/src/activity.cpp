@@ -1,0 +1,151 @@
+// Sleeping particles (docs/md.md, "Sleeping particles"): the lists that restrict the loops to the
+// awake particles and the pairs touching them, and the engine's wake rules.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "force_kernels.hpp"
+
+namespace janssen::md {
+
+// Rebuilds awake / active / border from asleep and the pair list, and evaluates at rest (dt = 0,
+// on copies of the springs, lambda not written) every sleeping pair and sleeper's walls not yet
+// frozen. Serial; O(n + pairs) plus the newly frozen evaluations.
+template <class S>
+void System::Impl::refresh_activity() {
+  const std::size_t n = p.size(), np = pair_i.size(), nw = walls.size();
+  asleep.resize(n, 0);
+  walls_frozen.resize(n, 0);
+  pair_frozen.resize(np, 0);
+  awake.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!asleep[i]) awake.push_back(static_cast<std::uint32_t>(i));
+  active.clear();
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!(asleep[pair_i[k]] && asleep[pair_j[k]])) {
+      active.push_back(static_cast<std::uint32_t>(k));
+      pair_frozen[k] = 0;
+    } else if (!pair_frozen[k]) {
+      double xi = spring[k];
+      pair_kernel<S>(k, 0.0, &xi, false);
+      pair_frozen[k] = 1;
+    }
+  }
+  border.clear();
+  std::vector<double> ws(nw);
+  for (std::size_t q = 0; q < n; ++q) {
+    if (!asleep[q]) {
+      walls_frozen[q] = 0;
+      continue;
+    }
+    if (!walls_frozen[q] && nw > 0) {
+      std::copy(wall_spring.begin() + q * nw, wall_spring.begin() + (q + 1) * nw, ws.begin());
+      double fx, fy, t;
+      particle_forces<S>(q, 0.0, ws.data(), fx, fy, t);
+    }
+    walls_frozen[q] = 1;
+    bool edge = false;
+    for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1] && !edge; ++r) edge = !asleep[pair_i[rev_pair[r]]];
+    for (std::uint32_t k = start[q]; k < start[q + 1] && !edge; ++k) edge = !asleep[pair_j[k]];
+    if (edge) border.push_back(static_cast<std::uint32_t>(q));
+  }
+  wake_flag.assign(border.size(), 0);
+  wake_fx.assign(border.size(), 0.0);
+  wake_fy.assign(border.size(), 0.0);
+  wake_t.assign(border.size(), 0.0);
+  activity_valid = true;
+}
+
+// The wake rules (System::set_sleeping) on every border sleeper, shared among the threads of the
+// enclosing parallel region: wake_flag and the net force now (wake_fx, wake_fy, wake_t) per entry.
+// wake_g = wake_force_ratio g [m/s^2], wake_v2 = wake_speed^2 [m^2/s^2].
+void System::Impl::wake_rule_scan(double wake_g, double wake_v2) {
+  const std::ptrdiff_t nb = static_cast<std::ptrdiff_t>(border.size());
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t bb = 0; bb < nb; ++bb) {
+    const std::size_t b = static_cast<std::size_t>(bb), q = border[b];
+    double fx, fy, t;
+    stored_force(q, fx, fy, t);
+    const double dfx = fx - p.fx[q], dfy = fy - p.fy[q], dt_ = t - p.torque[q];
+    const double lim = wake_g * p.mass[q];
+    bool wake = wake_g > 0 && (dfx * dfx + dfy * dfy > lim * lim || std::fabs(dt_) > lim * p.a[q]);
+    if (wake_v2 > 0) {  // speed of a touching awake partner at the contact point (q is at rest)
+      auto fast = [&](std::size_t k, std::size_t o) {
+        if (!pair_touch[k] || asleep[o]) return false;
+        const ContactView& v = pair_view[k];
+        const double ux = p.vx[o] - p.omega[o] * (v.cy - p.y[o]), uy = p.vy[o] + p.omega[o] * (v.cx - p.x[o]);
+        return ux * ux + uy * uy > wake_v2;
+      };
+      for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1] && !wake; ++r)
+        wake = fast(rev_pair[r], pair_i[rev_pair[r]]);
+      for (std::uint32_t k = start[q]; k < start[q + 1] && !wake; ++k) wake = fast(k, pair_j[k]);
+    }
+    wake_flag[b] = wake ? 1 : 0;
+    wake_fx[b] = fx;
+    wake_fy[b] = fy;
+    wake_t[b] = t;
+  }
+}
+
+// One thread wakes the flagged sleepers (their net force becomes the stored force) and refreshes
+// the lists; the others wait at the end of the single block.
+template <class S>
+void System::Impl::apply_wakes() {
+#pragma omp single
+  {
+    bool any = false;
+    for (std::size_t b = 0; b < border.size(); ++b) {
+      if (!wake_flag[b]) continue;
+      const std::size_t q = border[b];
+      asleep[q] = 0;
+      --sleepers;
+      ++wakes;
+      p.fx[q] = wake_fx[b];
+      p.fy[q] = wake_fy[b];
+      p.torque[q] = wake_t[b];
+      any = true;
+    }
+    if (any) refresh_activity<S>();
+  }
+}
+
+template void System::Impl::refresh_activity<detail::DiskShape>();
+template void System::Impl::refresh_activity<detail::EllipseShape>();
+template void System::Impl::apply_wakes<detail::DiskShape>();
+template void System::Impl::apply_wakes<detail::EllipseShape>();
+
+void System::set_sleeping(std::size_t i, bool asleep) {
+  Impl& m = *impl_;
+  if (i >= size())
+    throw std::invalid_argument("janssen::md::System::set_sleeping: argument i = " + std::to_string(i) +
+                                " is invalid: expected < " + std::to_string(size()));
+  if (bool(m.asleep[i]) == asleep) return;
+  m.asleep[i] = asleep ? 1 : 0;
+  if (asleep) {
+    m.p.vx[i] = 0.0;
+    m.p.vy[i] = 0.0;
+    m.p.omega[i] = 0.0;
+    ++m.sleepers;
+  } else {
+    --m.sleepers;
+  }
+  m.activity_valid = false;
+  m.view_fresh = false;
+}
+bool System::sleeping(std::size_t i) const { return i < size() && impl_->asleep[i] != 0; }
+void System::wake_all() {
+  Impl& m = *impl_;
+  if (m.sleepers == 0) return;
+  std::fill(m.asleep.begin(), m.asleep.end(), std::uint8_t(0));
+  m.sleepers = 0;
+  m.activity_valid = false;
+  m.view_fresh = false;
+}
+std::size_t System::sleeping_count() const { return impl_->sleepers; }
+std::uint64_t System::engine_wakes() const { return impl_->wakes; }
+
+}  // namespace janssen::md

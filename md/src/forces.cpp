@@ -1,0 +1,97 @@
+// The force loop over the pairs, and contacts(): the contact forces of the last evaluation.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "force_kernels.hpp"
+
+namespace janssen::md {
+
+// The ellipse pair past the cheap rejections (out of line, see JANSSEN_MD_NOINLINE).
+void System::Impl::ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k, bool write_records,
+                                               double rx, double ry, double d2, double l0, const PwMatrix& G0) {
+  const std::uint32_t i = pair_i[k], j = pair_j[k];
+  ContactGeometry g;
+  g = ellipse_ellipse_contact_past_rejection(
+      p.x[i], p.y[i], shape_m[i], shape_m[j], rx, ry, d2, l0, G0,
+      options.ellipse_force == EllipseForce::line_of_centres, options.pw_max_iterations, options.pw_tolerance);
+  if (write_records) lambda[k] = g.lambda;
+  if (!g.touching) {
+    clear_pair(k, spring_k);
+    return;
+  }
+  pair_force_from(k, i, j, g, dt, spring_k);
+}
+
+// Every active pair (one with an awake particle), shared among the threads of the enclosing
+// parallel region; each pair writes its own records only.
+template <class S>
+void System::Impl::pair_forces(double dt) {
+  const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(active.size());
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
+    const std::size_t k = active[static_cast<std::size_t>(kk)];
+    pair_kernel<S>(k, dt, &spring[k], true);
+  }
+}
+
+// Evaluate at the current state on copies of the springs: no record changes.
+template <class S>
+void System::Impl::evaluate_views() {
+  const std::size_t n = p.size(), nw = walls.size();
+  if (!neighbours_valid) rebuild();
+  std::vector<double> springs = spring, wsprings = wall_spring, lambdas = lambda;
+  for (std::size_t k = 0; k < pair_i.size(); ++k) pair_kernel<S>(k, 0.0, &springs[k], false);
+  for (std::size_t q = 0; q < n; ++q) {
+    double fx, fy, t;
+    particle_forces<S>(q, 0.0, nw ? &wsprings[q * nw] : nullptr, fx, fy, t);
+  }
+  lambda = lambdas;
+  view_fresh = true;
+}
+
+template void System::Impl::pair_forces<detail::DiskShape>(double);
+template void System::Impl::pair_forces<detail::EllipseShape>(double);
+
+std::vector<Contact> System::contacts() const {
+  Impl& m = *impl_;
+  const std::size_t n = m.p.size(), nw = m.walls.size();
+  if (!m.view_fresh) {
+    if (m.shape == ShapeKind::disk)
+      m.evaluate_views<detail::DiskShape>();
+    else
+      m.evaluate_views<detail::EllipseShape>();
+  }
+  std::vector<Contact> out;
+  auto emit = [&](ContactKind kind, std::uint32_t i, std::uint32_t j, const Impl::ContactView& v, double xi,
+                  double lam) {
+    Contact c;
+    c.kind = kind;
+    c.i = i;
+    c.j = j;
+    c.nx = v.nx;
+    c.ny = v.ny;
+    c.cx = v.cx;
+    c.cy = v.cy;
+    c.overlap = v.overlap;
+    c.normal_force = v.fn;
+    c.tangential_force = v.ft;
+    c.fx = -v.fn * v.nx - v.ft * v.ny;
+    c.fy = -v.fn * v.ny + v.ft * v.nx;
+    c.tangential_displacement = xi;
+    c.lambda = lam;
+    out.push_back(c);
+  };
+  for (std::size_t k = 0; k < m.pair_i.size(); ++k)
+    if (m.pair_touch[k])
+      emit(ContactKind::particle_particle, m.pair_i[k], m.pair_j[k], m.pair_view[k], m.spring[k],
+           m.shape == ShapeKind::ellipse ? m.lambda[k] : 0.5);
+  for (std::size_t q = 0; q < n; ++q)
+    for (std::size_t w = 0; w < nw; ++w)
+      if (m.wall_touch[q * nw + w])
+        emit(ContactKind::particle_wall, static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(w),
+             m.wall_view[q * nw + w], m.wall_spring[q * nw + w], 0.5);
+  return out;
+}
+
+}  // namespace janssen::md

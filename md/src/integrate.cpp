@@ -1,0 +1,161 @@
+// step(): the time loop in one OpenMP parallel region per call, and the three integrators
+// (Options::integrator). Positions and velocities change only here.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include <omp.h>
+
+#include "force_kernels.hpp"
+
+namespace janssen::md {
+
+// Velocity Verlet, first half: v += F dt/2m, x += v dt on the awake particles; my_max = the
+// thread's largest squared drift from the build positions [m^2].
+template <class S>
+void System::Impl::kick_drift(double dt, double half, double& my_max) {
+  my_max = 0.0;
+  const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
+    const std::size_t q = awake[static_cast<std::size_t>(qq)];
+    const double im = half / p.mass[q];
+    p.vx[q] += p.fx[q] * im;
+    p.vy[q] += p.fy[q] * im;
+    p.omega[q] += p.torque[q] * (half / p.inertia[q]);
+    p.x[q] += p.vx[q] * dt;
+    p.y[q] += p.vy[q] * dt;
+    p.angle[q] += p.omega[q] * dt;
+    if constexpr (S::is_ellipse) shape_m[q] = shape_matrix(p.a[q], p.b[q], p.angle[q]);
+    const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
+    my_max = std::max(my_max, dx * dx + dy * dy);
+  }
+}
+
+// Net force on every awake particle from the pair forces of this step, then: velocity Verlet's
+// second half v += F dt/2m; symplectic Euler v += F dt/m, x += v dt; explicit Euler x += v dt,
+// v += F dt/m (old velocities). The Euler schemes update my_max as kick_drift does.
+template <class S>
+void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
+  const Integrator integ = options.integrator;
+  const std::size_t nw = walls.size();
+  const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
+    const std::size_t q = awake[static_cast<std::size_t>(qq)];
+    double fx, fy, t;
+    particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, fx, fy, t);
+    p.fx[q] = fx;
+    p.fy[q] = fy;
+    p.torque[q] = t;
+    if (integ == Integrator::velocity_verlet) {
+      const double im = half / p.mass[q];
+      p.vx[q] += fx * im;
+      p.vy[q] += fy * im;
+      p.omega[q] += t * (half / p.inertia[q]);
+    } else {
+      const double im = dt / p.mass[q], ii = dt / p.inertia[q];
+      if (integ == Integrator::symplectic_euler) {
+        p.vx[q] += fx * im;
+        p.vy[q] += fy * im;
+        p.omega[q] += t * ii;
+        p.x[q] += p.vx[q] * dt;
+        p.y[q] += p.vy[q] * dt;
+        p.angle[q] += p.omega[q] * dt;
+      } else {  // explicit Euler: positions advance with the old velocities
+        p.x[q] += p.vx[q] * dt;
+        p.y[q] += p.vy[q] * dt;
+        p.angle[q] += p.omega[q] * dt;
+        p.vx[q] += fx * im;
+        p.vy[q] += fy * im;
+        p.omega[q] += t * ii;
+      }
+      if constexpr (S::is_ellipse) shape_m[q] = shape_matrix(p.a[q], p.b[q], p.angle[q]);
+      const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
+      my_max = std::max(my_max, dx * dx + dy * dy);
+    }
+  }
+  // implicit barrier: forces and thread_max complete before the next step reads them
+}
+
+double System::Impl::thread_max_disp2(int nthreads) const {
+  double m2 = 0;
+  for (int t = 0; t < nthreads; ++t) m2 = std::max(m2, thread_max[static_cast<std::size_t>(t) * 8]);
+  return m2;
+}
+
+// One scan for non-finite values (never return a silent NaN).
+void System::Impl::check_finite(std::uint64_t nsteps) const {
+  for (std::size_t q = 0; q < p.size(); ++q)
+    if (!(std::isfinite(p.x[q]) && std::isfinite(p.y[q]) && std::isfinite(p.vx[q]) && std::isfinite(p.vy[q]) &&
+          std::isfinite(p.omega[q]) && std::isfinite(p.angle[q])))
+      throw std::runtime_error("janssen::md::System::step: non-finite state of particle " + std::to_string(q) +
+                               " after step " + std::to_string(steps + nsteps) +
+                               " (time step too large or particles placed deeply overlapping)");
+}
+
+template <class S>
+void System::Impl::run(std::uint64_t nsteps) {
+  const double dt = options.time_step, half = 0.5 * dt;
+  const double lim2 = 0.25 * options.neighbour_skin * options.neighbour_skin;
+  const double wake_g = options.wake_force_ratio * material.gravity;  // times m: force threshold
+  const double wake_v2 = options.wake_speed * options.wake_speed;
+  const bool verlet = options.integrator == Integrator::velocity_verlet;
+  if (!neighbours_valid) rebuild();
+  if (!activity_valid) refresh_activity<S>();
+  // Team size from the awake count at entry (Options::min_awake_per_thread): a few barriers per step
+  // cost more than the work of a small awake set. Results do not depend on it.
+  int nthreads = options.threads;
+  if (options.min_awake_per_thread > 0)
+    nthreads = static_cast<int>(std::min<std::size_t>(
+        static_cast<std::size_t>(options.threads), std::max<std::size_t>(1, awake.size() / options.min_awake_per_thread)));
+  thread_max.assign(static_cast<std::size_t>(nthreads) * 8, 0.0);
+
+  // The loops run over awake (particles), active (pairs) and border (sleepers next to awake ones);
+  // the lists change only inside `single` blocks, whose barriers every thread passes before reading
+  // them again. The phases called here hold orphaned worksharing constructs of this region.
+#pragma omp parallel num_threads(nthreads)
+  {
+    double& my_max = thread_max[static_cast<std::size_t>(omp_get_thread_num()) * 8];
+    for (std::uint64_t s = 0; s < nsteps; ++s) {
+      if (verlet) kick_drift<S>(dt, half, my_max);
+      // Every thread takes the same decision from the shared per-thread maxima. Sleepers do not
+      // move, so their displacement stays below the skin criterion it last passed.
+      if (thread_max_disp2(nthreads) > lim2) {
+#pragma omp barrier
+#pragma omp single
+        {
+          rebuild();
+          refresh_activity<S>();
+        }
+      }
+      pair_forces<S>(dt);
+      if (!verlet) my_max = 0.0;
+      forces_and_kick<S>(dt, half, my_max);
+      // Wake rule on the sleepers next to awake particles (border is the same for every thread here).
+      if (!border.empty()) {
+        wake_rule_scan(wake_g, wake_v2);
+        apply_wakes<S>();
+      }
+    }
+  }
+  check_finite(nsteps);
+  max_disp2 = thread_max_disp2(nthreads);
+  if (max_disp2 > lim2) neighbours_valid = false;
+}
+
+void System::step(std::uint64_t n) {
+  if (n == 0) return;
+  if (impl_->shape == ShapeKind::disk)
+    impl_->run<detail::DiskShape>(n);
+  else
+    impl_->run<detail::EllipseShape>(n);
+  impl_->steps += n;
+  impl_->time += static_cast<double>(n) * impl_->options.time_step;  // t = steps dt (no drift)
+  impl_->view_fresh = true;
+}
+
+}  // namespace janssen::md

@@ -1,0 +1,172 @@
+#pragma once
+// System::Impl, private to janssen::md. Its members are defined by responsibility:
+//   system.cpp       construction, configuration, particles, state, energies, time-step bounds
+//   neighbours.cpp   the cell list and the Verlet half list (rebuild)
+//   forces.cpp       the pair loop and contacts(); the kernels themselves in force_kernels.hpp
+//   activity.cpp     sleeping particles: the awake/active/border lists and the wake rules
+//   integrate.cpp    step(): the time loop and the three integrators
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "janssen/md/contact_geometry.hpp"
+#include "janssen/md/contact_laws.hpp"
+#include "janssen/md/system.hpp"
+
+#include "check.hpp"
+
+// The cheap part of the ellipse pair kernel is inlined into the force loop, the contact part kept
+// out of line (inlining all of it was slower).
+#if defined(__GNUC__)
+#define JANSSEN_MD_ALWAYS_INLINE inline __attribute__((always_inline))
+#define JANSSEN_MD_NOINLINE __attribute__((noinline))
+#else
+#define JANSSEN_MD_ALWAYS_INLINE inline
+#define JANSSEN_MD_NOINLINE
+#endif
+
+namespace janssen::md {
+
+namespace detail {
+
+// Shape policies: the kernels are instantiated once per shape, so the disk instantiation holds no
+// ellipse code.
+struct DiskShape {
+  static constexpr bool is_ellipse = false;
+};
+struct EllipseShape {
+  static constexpr bool is_ellipse = true;
+};
+
+// Per-pair result of the force loop: force on i and the torques on i and j.
+struct PairForce {
+  double fx, fy, ti, tj;
+};
+// What Contact reports, written only for touching pairs / walls.
+struct ContactView {
+  double nx, ny, cx, cy, overlap, fn, ft;
+};
+
+inline std::string num(double v) { return format_number(v); }
+
+}  // namespace detail
+
+struct System::Impl {
+  using PairForce = detail::PairForce;
+  using ContactView = detail::ContactView;
+
+  ShapeKind shape;
+  Material material;
+  Options options;
+  std::vector<Wall> walls;
+  ContactLaws laws;
+  Particles p;
+  double time = 0;
+  std::uint64_t steps = 0;
+  std::uint64_t rebuilds = 0;
+
+  // Ellipse shape matrices A = R diag(a^2, b^2) R^T at the current angles.
+  std::vector<ShapeMatrix> shape_m;
+
+  // Verlet half list in CSR form, pairs (i, j > i) sorted by i then j; records aligned with it.
+  bool neighbours_valid = false;
+  std::vector<std::uint32_t> start;       // n + 1
+  std::vector<std::uint32_t> pair_i, pair_j;
+  std::vector<double> spring;             // Cundall-Strack xi [m]; 0 when not touching
+  std::vector<double> lambda;             // PW maximiser; 0.5 when bounding circles apart
+  std::vector<PairForce> pair_force;
+  std::vector<ContactView> pair_view;
+  std::vector<std::uint32_t> pair_touch;  // not char: char stores alias everything
+  std::vector<std::uint32_t> rev_start, rev_pair;  // pairs (k) where particle is j, sorted by i
+  std::vector<double> x_build, y_build;
+  double max_disp2 = 0;  // of the last drift, relative to the build positions
+
+  // Wall records: index i * walls.size() + w.
+  std::vector<double> wall_spring;
+  std::vector<ContactView> wall_view;
+  std::vector<std::uint32_t> wall_touch;
+
+  bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
+
+  std::vector<double> thread_max;  // per-thread scratch, padded to 8 doubles against false sharing
+  // rebuild() scratch (swapped with the live arrays)
+  std::vector<std::uint32_t> sc_start, sc_j, sc_i, sc_cell_of, sc_cell_start, sc_items, sc_touch;
+  std::vector<double> sc_spring, sc_lambda;
+  std::vector<PairForce> sc_force;
+  std::vector<ContactView> sc_view;
+  std::vector<std::uint8_t> sc_frozen;
+
+  // Sleeping particles (System::set_sleeping). The lists below follow asleep and the pair list;
+  // activity_valid = false after either changes.
+  std::vector<std::uint8_t> asleep;        // per particle, 1 = asleep
+  std::size_t sleepers = 0;
+  std::uint64_t wakes = 0;                 // engine wakes (diagnostics)
+  bool activity_valid = false;
+  std::vector<std::uint32_t> awake;        // awake particles, ascending
+  std::vector<std::uint32_t> active;       // pairs with an awake particle, ascending
+  std::vector<std::uint32_t> border;       // sleeping particles with an awake Verlet partner, ascending
+  std::vector<std::uint8_t> pair_frozen;   // pair of two sleepers whose at-rest force is in pair_force
+  std::vector<std::uint8_t> walls_frozen;  // sleeper whose at-rest wall views are in wall_view
+  std::vector<std::uint8_t> wake_flag;     // per border entry
+  std::vector<double> wake_fx, wake_fy, wake_t;  // per border entry: the net force now
+
+  // Shortest pair contact time and Verlet limit over the particles added so far (disk values while empty).
+  double min_contact_time = 0, min_stable_step = 0;
+  double contact_time() const { return min_contact_time; }
+
+  // system.cpp
+  void check_time_step() const;
+  void configure();
+  void update_shape(std::size_t i) {
+    if (shape == ShapeKind::ellipse) shape_m[i] = shape_matrix(p.a[i], p.b[i], p.angle[i]);
+  }
+  void restore_records(const State& state);
+
+  // neighbours.cpp
+  void rebuild();
+  void find_pairs(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
+  void carry_records(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
+  void index_partners();
+
+  // force_kernels.hpp (inline: the loops of forces.cpp, activity.cpp and integrate.cpp inline them)
+  template <class S>
+  void pair_kernel(std::size_t k, double dt, double* spring_k, bool write_records);
+  JANSSEN_MD_NOINLINE void ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k,
+                                                       bool write_records, double rx, double ry, double d2,
+                                                       double l0, const PwMatrix& G0);
+  JANSSEN_MD_ALWAYS_INLINE void clear_pair(std::size_t k, double* spring_k);
+  JANSSEN_MD_ALWAYS_INLINE void pair_force_from(std::size_t k, std::uint32_t i, std::uint32_t j,
+                                                const ContactGeometry& g, double dt, double* spring_k);
+  JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces(std::size_t q, double& fx_out, double& fy_out,
+                                                   double& t_out) const;
+  template <class S>
+  void particle_forces(std::size_t q, double dt, double* wall_spring_q, double& fx_out, double& fy_out,
+                       double& t_out);
+  void stored_force(std::size_t q, double& fx_out, double& fy_out, double& t_out) const;
+
+  // forces.cpp
+  template <class S>
+  void pair_forces(double dt);  // inside a parallel region: every active pair
+  template <class S>
+  void evaluate_views();        // contacts() before any step: forces at the state, records unchanged
+
+  // activity.cpp
+  template <class S>
+  void refresh_activity();
+  void wake_rule_scan(double wake_g, double wake_v2);  // inside a parallel region: every border sleeper
+  template <class S>
+  void apply_wakes();                                  // inside a parallel region, after wake_rule_scan
+
+  // integrate.cpp
+  template <class S>
+  void run(std::uint64_t nsteps);
+  template <class S>
+  void kick_drift(double dt, double half, double& my_max);  // velocity Verlet's first half
+  template <class S>
+  void forces_and_kick(double dt, double half, double& my_max);
+  double thread_max_disp2(int nthreads) const;
+  void check_finite(std::uint64_t nsteps) const;
+};
+
+}  // namespace janssen::md
