@@ -24,8 +24,7 @@ std::string num(double v) {
                               constraint);
 }
 
-void check_snapshot(const PileSnapshot& s) {
-  const char* fn = "janssen::md::measure";
+void check_snapshot(const PileSnapshot& s, const char* fn = "janssen::md::measure") {
   const std::size_t n = s.centre.size();
   if (n == 0) bad(fn, "argument snapshot.centre.size()", 0, "at least one particle");
   if (s.top.size() != n) bad(fn, "argument snapshot.top.size()", double(s.top.size()), "the number of centres");
@@ -92,6 +91,8 @@ double top_surface(const PileSnapshot& s) {
 
 }  // namespace
 
+void validate_snapshot(const PileSnapshot& s, const char* function) { check_snapshot(s, function); }
+
 PileSnapshot make_snapshot(const System& sys) {
   const auto& w = sys.walls();
   const bool silo = w.size() == 3 && w[silo_floor].nx == 0 && w[silo_floor].ny == 1 && w[silo_left_wall].nx == 1 &&
@@ -111,8 +112,10 @@ PileSnapshot make_snapshot(const System& sys) {
   }
   s.centre.resize(n);
   s.top.resize(n);
+  s.velocity.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     s.centre[i] = {p.x[i], p.y[i]};
+    s.velocity[i] = {p.vx[i], p.vy[i]};
     s.top[i] = p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]);
   }
   for (const Contact& c : sys.contacts()) {

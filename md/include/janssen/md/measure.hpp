@@ -62,7 +62,11 @@ struct PileSnapshot {
   std::vector<PairContactForce> pairs;
   std::vector<WallContactForce> walls;
   double kinetic_energy = 0;  // total (translational + rotational) [J]
+  std::vector<Eigen::Vector2d> velocity;  // [m/s] per particle; empty: every particle at rest
 };
+
+// Throws std::invalid_argument, naming `function`, for an inconsistent snapshot (see measure()).
+void validate_snapshot(const PileSnapshot& snapshot, const char* function);
 
 // The snapshot of a System built on silo_walls(R): active contacts of the last force evaluation,
 // particle tops from the ellipse support function. Throws std::invalid_argument if the walls are
