@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
 PACKAGES=(cmake g++ ninja-build pkg-config libeigen3-dev libboost-dev libsundials-dev libgsl-dev libhdf5-dev
-          catch2 librandom123-dev libtomlplusplus-dev libcli11-dev libfmt-dev libbenchmark-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin
+          catch2 librandom123-dev libsleef-dev libtomlplusplus-dev libcli11-dev libfmt-dev libbenchmark-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin
           python3 python3-mpmath python3-matplotlib python3-h5py python3-numpy)
 SANITIZE_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)  # ./run.sh sanitize / fuzz: clang, libFuzzer, OpenMP
 BUILD_DIR=${BUILD_DIR:-build}

@@ -16,6 +16,13 @@ if(NOT RANDOM123_INCLUDE_DIR STREQUAL "/usr/include")
   target_include_directories(janssen_random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
 endif()
 install(TARGETS janssen_random123 EXPORT JanssenTargets)
+# SLEEF (libsleef-dev): vectorised log/exp of the jump series; no CMake config, wrapped like HDF5.
+find_path(SLEEF_INCLUDE_DIR sleef.h REQUIRED)
+find_library(SLEEF_LIBRARY sleef REQUIRED)
+add_library(janssen_sleef INTERFACE)
+target_include_directories(janssen_sleef SYSTEM INTERFACE $<BUILD_INTERFACE:${SLEEF_INCLUDE_DIR}>)
+target_link_libraries(janssen_sleef INTERFACE ${SLEEF_LIBRARY})
+install(TARGETS janssen_sleef EXPORT JanssenTargets)
 # HDF5 is wrapped in an exported interface target holding the found library paths, so that a
 # downstream project needs neither FindHDF5 nor the C language enabled to link janssen::md.
 add_library(janssen_hdf5 INTERFACE)

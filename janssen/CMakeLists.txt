@@ -21,7 +21,18 @@ target_sources(janssen_core PRIVATE
   src/mc/stored_samples.cpp
   src/mc/streaming.cpp
   src/mc/multilevel.cpp
+  src/mc/simd_kernels.cpp
+  src/mc/simd_kernels_avx2.cpp
+  src/mc/simd_kernels_avx512.cpp
 )
+# The SIMD kernels are compiled for their instruction sets and chosen at run time
+# (simd_kernels.hpp), so the library runs on any x86-64; no FMA contraction, so that AVX2 and
+# AVX-512 give the same bits.
+# -Wno-uninitialized: GCC 12's gather and AVX-512 intrinsics use _mm*_undefined_* (GCC bug 105593).
+set_source_files_properties(src/mc/simd_kernels_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;-Wno-uninitialized")
+set_source_files_properties(src/mc/simd_kernels_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-uninitialized")
 add_library(janssen::core ALIAS janssen_core)
 set_target_properties(janssen_core PROPERTIES EXPORT_NAME core OUTPUT_NAME janssen_core)
 target_include_directories(janssen_core PUBLIC
@@ -29,7 +40,7 @@ target_include_directories(janssen_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(janssen_core
   PUBLIC Eigen3::Eigen
-  PRIVATE Boost::headers SUNDIALS::cvode janssen_random123 OpenMP::OpenMP_CXX)
+  PRIVATE Boost::headers SUNDIALS::cvode janssen_random123 janssen_sleef OpenMP::OpenMP_CXX)
 janssen_warnings(janssen_core)
 install(TARGETS janssen_core EXPORT JanssenTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

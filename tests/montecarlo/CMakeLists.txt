@@ -5,6 +5,9 @@ janssen_add_catch_test(test_montecarlo_random
 janssen_add_catch_test(test_montecarlo_solvers
   SOURCES test_solvers.cpp
   LIBS janssen::core Boost::headers LABELS montecarlo)
+janssen_add_catch_test(test_montecarlo_simd
+  SOURCES test_simd_kernels.cpp
+  LIBS janssen::core LABELS montecarlo)
 janssen_add_catch_test(test_montecarlo_stress
   SOURCES test_stress.cpp
   LIBS janssen::core LABELS montecarlo)

@@ -11,6 +11,7 @@
 #include "janssen/psi.hpp"
 #include "janssen/random_streams.hpp"
 #include "../moment_chain.hpp"
+#include "simd_kernels.hpp"
 
 namespace janssen::mc {
 
@@ -28,7 +29,7 @@ double subordinator_variance(double P1, double P2, double D, double x) {
                      (psi(P2, x) - 2 * std::exp(-P1 * x) * psi(P21, x) + std::exp(-P2 * x) * psi(D, x));
     return v > 0 ? v : 0;
   }
-  return detail::variance_chain(P1, D, x);
+  return janssen::detail::variance_chain(P1, D, x);
 }
 
 void JumpSeriesOptions::validate() const {
@@ -125,63 +126,71 @@ inline double advance(double S, double dx, double c) {
   return S * (1 + em1) - em1 / c;
 }
 
-// Compound Poisson jumps in depth order: spacing -log(U1) / rate, mark W ~ U(0, 1),
-// keep = exp(-J), J = exp(-ell W) (-log U2) / lambda. Made in batches: the uniforms first, then
-// the independent logs and exps (pipelined). Uniforms are (k + 1/2) 2^-32 from both 32-bit
-// halves of each Philox word: -log U <= 22.9, so the Exp(1) spacings and sizes lose their tail beyond
-// probability 2^-33 per draw (a change in law of about 2e-8 per path of 100 jumps).
+// Compound Poisson jumps in depth order: spacing -log(U0) / rate, mark W = U1,
+// keep = exp(-J), J = exp(-ell W) (-log U2) / lambda, made kJumpBatch at a time by the CPU's SIMD
+// kernel (simd_kernels.hpp). Uniforms are (k + 1/2) 2^-32 from both 32-bit halves of each Philox
+// word: -log U <= 22.9, so the Exp(1) spacings and sizes lose their tail beyond probability 2^-33
+// per draw (a change in law of about 2e-8 per path of 100 jumps). With drift steps, step(S) is
+// the drift over the whole spacing from the previous jump (from 0 for the first), then the jump.
 class JumpStream {
  public:
-  JumpStream(RandomStream& rng, double rate, double ell, double inv_lambda)
-      : rng_(rng), inv_rate_(1 / rate), ell_(ell), inv_lambda_(inv_lambda) {
+  JumpStream(RandomStream& rng, double rate, double ell, double inv_lambda, double drift, bool drift_steps)
+      : rng_(rng) {
+    law_.inv_rate = 1 / rate;
+    law_.ell = ell;
+    law_.inv_lambda = inv_lambda;
+    law_.drift = drift;
+    law_.steps = drift_steps;
     refill();
   }
   double pos() const { return pos_[i_]; }
-  double w() const { return w_[i_]; }
-  double keep() const { return keep_[i_]; }
+  double w() const { return batch_.w[i_]; }
+  double keep() const { return batch_.keep[i_]; }
+  double step(double S) const { return S * batch_.A[i_] + batch_.B[i_]; }
   void next() {
     if (++i_ == kBatch) refill();
   }
 
  private:
-  static constexpr int kBatch = 16;
+  static constexpr int kBatch = detail::kJumpBatch;
   void refill() {
-    double u[3 * kBatch];
-    for (int k = 0; k < 3 * kBatch; k += 2) {
-      const std::uint64_t word = rng_.next_u64();
-      u[k] = (static_cast<double>(word >> 32) + 0.5) * 0x1.0p-32;
-      u[k + 1] = (static_cast<double>(word & 0xffffffffu) + 0.5) * 0x1.0p-32;
-    }
+    std::uint64_t words[3 * kBatch / 2];
+    rng_.fill_u64(words, 3 * kBatch / 2);
+    kernel_(words, law_, batch_);
     for (int b = 0; b < kBatch; ++b) {
-      last_ -= std::log(u[3 * b]) * inv_rate_;
+      last_ += batch_.spacing[b];
       pos_[b] = last_;
-      w_[b] = u[3 * b + 1];
-      keep_[b] = std::exp(std::exp(-ell_ * u[3 * b + 1]) * std::log(u[3 * b + 2]) * inv_lambda_);
     }
     i_ = 0;
   }
   RandomStream& rng_;
-  double inv_rate_, ell_, inv_lambda_;
+  const detail::JumpKernel kernel_ = detail::simd_kernels().jumps;
+  detail::JumpLaw law_;
+  detail::JumpBatch batch_;
   double last_ = 0;  // depth of the last jump made
-  double pos_[kBatch], w_[kBatch], keep_[kBatch];
+  double pos_[kBatch];
   int i_ = 0;
 };
 
 // One path from S(0) = 0 through the depths z: drift c between jumps, S *= keep at a jump; out[j] =
 // S(z[j]). after_jump(jumps, x) runs at each jump (depth x), at_depth(j, z[j]) at each depth.
+// A jump whose spacing holds no depth takes the stream's step; after a depth, advance() from it.
 template <class AfterJump, class AtDepth>
 inline void walk_path(JumpStream& jumps, const std::vector<double>& z, double c, double* out, AfterJump after_jump,
                       AtDepth at_depth) {
   double S = 0, x = 0;
+  bool whole = true;  // no depth since the last jump
   for (std::size_t j = 0; j < z.size(); ++j) {
     while (jumps.pos() <= z[j]) {
-      S = advance(S, jumps.pos() - x, c) * jumps.keep();
+      S = whole ? jumps.step(S) : advance(S, jumps.pos() - x, c) * jumps.keep();
+      whole = true;
       x = jumps.pos();
       after_jump(jumps, x);
       jumps.next();
     }
     S = advance(S, z[j] - x, c);
     x = z[j];
+    whole = false;
     out[j] = S;
     at_depth(j, x);
   }
@@ -202,7 +211,7 @@ void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint6
     return;
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
-  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda());
+  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda(), c, true);
   walk_path(jumps, z, c, out, [](const JumpStream&, double) {}, [](std::size_t, double) {});
 }
 
@@ -217,7 +226,7 @@ void JumpSeriesSolver::solve_path_control(std::uint64_t seed, std::uint64_t path
     return;
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
-  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda());
+  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda(), c, true);
   walk_path(
       jumps, z, c, out,
       [&](const JumpStream& jump, double x) {
@@ -255,7 +264,7 @@ int JumpSeriesSolver::solve_path_levels(std::uint64_t seed, std::uint64_t path, 
     S[k] = x[k] = 0;
     c[k] = options_.drift_compensation ? a * std::exp(-(ell_ + k * kLog2)) / lambda : 0.0;
   }
-  JumpStream jumps(rng, a * ell_top, ell_top, 1 / lambda);
+  JumpStream jumps(rng, a * ell_top, ell_top, 1 / lambda, 0.0, false);
   for (std::size_t j = 0; j < nz; ++j) {
     while (jumps.pos() <= z[j]) {
       // The jump belongs to level k iff ell_top W < ell_k = ell + k log 2.

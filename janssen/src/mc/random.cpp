@@ -1,10 +1,10 @@
 #include "janssen/mc/random.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-#include <Random123/philox.h>
-
 #include "janssen/check.hpp"
+#include "simd_kernels.hpp"
 
 namespace janssen::mc {
 
@@ -13,13 +13,20 @@ RandomStream::RandomStream(std::uint64_t seed, std::uint64_t stream_id, std::uin
     : key_{seed, stream_id}, path_(path_index), substream_(substream) {}
 
 void RandomStream::refill() {
-  using Philox = r123::Philox4x64;
-  const Philox::ctr_type counter = {{path_, substream_, block_, 0}};
-  const Philox::key_type key = {{key_[0], key_[1]}};
-  const Philox::ctr_type out = Philox()(counter, key);
-  for (int i = 0; i < 4; ++i) buffer_[i] = out.v[i];
-  ++block_;
+  detail::simd_kernels().philox(path_, substream_, block_, key_[0], key_[1], buffer_.data());
+  block_ += detail::kPhiloxBlocks;
   used_ = 0;
+}
+
+void RandomStream::fill_u64(std::uint64_t* out, std::size_t n) {
+  while (n > 0) {
+    if (used_ == kBuffer) refill();
+    const std::size_t m = std::min(n, static_cast<std::size_t>(kBuffer - used_));
+    std::copy_n(buffer_.begin() + used_, m, out);
+    used_ += static_cast<int>(m);
+    out += m;
+    n -= m;
+  }
 }
 
 double RandomStream::exponential() { return -std::log(uniform()); }

@@ -3,9 +3,11 @@
 //
 // A RandomStream is keyed by (seed, stream id) and its counter holds (path index, substream,
 // block number): the numbers drawn for one path depend on nothing else, so results do not depend
-// on threads or scheduling. Each Philox call gives four 64-bit words; they are buffered here and
-// refilled by a non-inline call, so the public header does not need Random123.
+// on threads or scheduling. Each Philox block gives four 64-bit words; eight blocks at a time are
+// buffered here (computed by the CPU's SIMD kernel, the same words on every CPU) and refilled by a
+// non-inline call, so the public header does not need Random123.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace janssen::mc {
@@ -17,9 +19,11 @@ class RandomStream {
 
   // Uniform 64-bit word.
   std::uint64_t next_u64() {
-    if (used_ == 4) refill();
+    if (used_ == kBuffer) refill();
     return buffer_[used_++];
   }
+  // The next n words, the same as n calls of next_u64 (whole Philox blocks straight into out).
+  void fill_u64(std::uint64_t* out, std::size_t n);
   // Uniform on the open interval (0, 1): (k + 1/2) 2^-53, k uniform in 0..2^53-1.
   double uniform() { return (static_cast<double>(next_u64() >> 11) + 0.5) * 0x1.0p-53; }
   // Exp(1) = -log U, always finite and > 0.
@@ -27,14 +31,15 @@ class RandomStream {
   // Standard normal (Marsaglia polar method).
   double normal();
 
-  std::uint64_t blocks_drawn() const { return block_; }
+  std::uint64_t blocks_drawn() const { return block_; }  // Philox blocks computed so far
 
  private:
+  static constexpr int kBuffer = 32;  // words: 8 blocks
   void refill();
   std::array<std::uint64_t, 2> key_;
   std::uint64_t path_, substream_, block_ = 0;
-  std::array<std::uint64_t, 4> buffer_{};
-  int used_ = 4;
+  std::array<std::uint64_t, kBuffer> buffer_;  // valid from used_ on
+  int used_ = kBuffer;
   bool has_spare_normal_ = false;
   double spare_normal_ = 0;
 };
