@@ -26,6 +26,7 @@ endif()
 add_subdirectory(janssen)
 add_subdirectory(estimation)
 add_subdirectory(md)
+add_subdirectory(silo)
 add_subdirectory(cli)
 add_subdirectory(validation)
 if(JANSSEN_BUILD_BENCHMARKS)
@@ -40,7 +41,8 @@ if(JANSSEN_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Package export: find_package(Janssen CONFIG REQUIRED) -> janssen::core, janssen::estimation, janssen::md
+# Package export: find_package(Janssen CONFIG REQUIRED) -> janssen::core, janssen::estimation, janssen::md,
+# janssen::silo
 include(CMakePackageConfigHelpers)
 set(JANSSEN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Janssen)
 install(EXPORT JanssenTargets NAMESPACE janssen:: DESTINATION ${JANSSEN_CMAKE_DIR})

@@ -13,7 +13,7 @@ target_sources(janssen_cli PRIVATE
 target_sources(janssen_cli PRIVATE
   src/cmd_simulate.cpp
 )
-target_link_libraries(janssen_cli PRIVATE janssen_hdf5)
+target_link_libraries(janssen_cli PRIVATE janssen_silo_h5)
 # `janssen estimate`
 target_sources(janssen_cli PRIVATE
   src/cmd_estimate.cpp
@@ -55,7 +55,7 @@ install(PROGRAMS report/ensemble_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}
 target_compile_definitions(janssen_cli PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(PROGRAMS report/make_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/janssen)
 target_include_directories(janssen_cli PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(janssen_cli PUBLIC janssen::core janssen::estimation janssen::md CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
+target_link_libraries(janssen_cli PUBLIC janssen::core janssen::estimation janssen::md janssen::silo CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 janssen_warnings(janssen_cli)
 
 add_executable(janssen_cli_main src/main.cpp)

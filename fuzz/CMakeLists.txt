@@ -32,6 +32,6 @@ endfunction()
 janssen_add_fuzz_target(scene SOURCES fuzz_scene.cpp LIBS janssen_cli)
 janssen_add_fuzz_target(estimate_csv SOURCES fuzz_estimate_csv.cpp LIBS janssen_cli)
 janssen_add_fuzz_target(moments_csv SOURCES fuzz_moments_csv.cpp LIBS janssen_cli)
-janssen_add_fuzz_target(state_h5 SOURCES fuzz_state_h5.cpp LIBS janssen_cli janssen::md
+janssen_add_fuzz_target(state_h5 SOURCES fuzz_state_h5.cpp LIBS janssen_cli janssen::silo
   REGRESSIONS leak-h5fopen-corrupt-root segv-h5hg-read-corrupt-string-attribute ubsan-nan-position-to-int
               timeout-particle-far-above-pile ubsan-huge-silo-width-column-count)

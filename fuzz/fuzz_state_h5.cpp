@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "fuzz_common.hpp"
-#include "janssen/md/measure.hpp"
-#include "janssen/md/silo_fill.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/measure.hpp"
+#include "janssen/silo/silo_fill.hpp"
+#include "janssen/silo/state_io.hpp"
 #include "scene.hpp"
 
 namespace {
@@ -36,7 +36,7 @@ std::vector<std::uint8_t> read_all(const std::string& path) {
 
 struct ValidFiles {
   std::vector<std::uint8_t> filling, profiles;
-  janssen::md::FillingRecord record;
+  janssen::silo::FillingRecord record;
 };
 
 // The tiny scene with 6 particles, filled to rest, written and measured.
@@ -46,9 +46,9 @@ ValidFiles make_valid_files() {
   const std::string from = "count = 40", to = "count = 6 ";
   text.replace(text.find(from), from.size(), to);
   const cli::Scene scene = cli::parse_scene(text, "fuzz seed scene", "tiny6");
-  md::SiloFill fill(scene.fill, scene.material, scene.engine);
+  silo::SiloFill fill(scene.fill, scene.material, scene.engine);
   fill.run();
-  md::FillingRecord rec;
+  silo::FillingRecord rec;
   rec.state = fill.state();
   rec.progress = fill.progress();
   rec.fill = scene.fill;
@@ -56,15 +56,15 @@ ValidFiles make_valid_files() {
   rec.scene_text = scene.text;
   rec.provenance.program_version = "janssen fuzz";
   const std::string fpath = fuzz::scratch_path("seed_filling.h5"), ppath = fuzz::scratch_path("seed_profiles.h5");
-  md::write_filling(fpath, rec);
-  md::ProfilesRecord prof;
-  const md::System sys = md::system_at_state(rec, scene.engine);
-  prof.measurement = md::measure(md::make_snapshot(sys), scene.measure);
-  prof.dimensionless = md::dimensionless(prof.measurement);
+  silo::write_filling(fpath, rec);
+  silo::ProfilesRecord prof;
+  const md::System sys = silo::system_at_state(rec, scene.engine);
+  prof.measurement = silo::measure(silo::make_snapshot(sys), scene.measure);
+  prof.dimensionless = silo::dimensionless(prof.measurement);
   prof.scene_text = scene.text;
   prof.provenance = rec.provenance;
   prof.source_filling = fpath;
-  md::write_profiles(ppath, prof);
+  silo::write_profiles(ppath, prof);
   ValidFiles v{read_all(fpath), read_all(ppath), rec};
   std::remove(fpath.c_str());
   std::remove(ppath.c_str());
@@ -81,7 +81,7 @@ std::uint32_t u32(const std::uint8_t* p) {
 }
 
 // Overwrites one value of the record: particle columns, contact fields, time, silo half width.
-void edit_record(janssen::md::FillingRecord& r, std::uint8_t selector, std::uint32_t index, const std::uint8_t* raw) {
+void edit_record(janssen::silo::FillingRecord& r, std::uint8_t selector, std::uint32_t index, const std::uint8_t* raw) {
   using janssen::md::Particles;
   double d;
   std::uint64_t u;
@@ -117,12 +117,12 @@ void check_names_file(const std::runtime_error& e, const std::string& path) {
 void measure_filling(const std::string& path) {
   using namespace janssen;
   try {
-    const md::FillingRecord rec = md::read_filling(path);
-    md::validate_filling(rec, path);
-    if (rec.progress.phase != md::FillPhase::done) return;  // `janssen measure` refuses it here
+    const silo::FillingRecord rec = silo::read_filling(path);
+    silo::validate_filling(rec, path);
+    if (rec.progress.phase != silo::FillPhase::done) return;  // `janssen measure` refuses it here
     const cli::Scene scene = cli::parse_scene(rec.scene_text, path + ":/scene", "stored");
-    const md::System sys = md::system_at_state(rec, scene.engine);
-    (void)md::measure(md::make_snapshot(sys), scene.measure);
+    const md::System sys = silo::system_at_state(rec, scene.engine);
+    (void)silo::measure(silo::make_snapshot(sys), scene.measure);
   } catch (const std::runtime_error& e) {
     check_names_file(e, path);
   } catch (const std::invalid_argument&) {  // the engine's or the measurement's own argument checks
@@ -141,10 +141,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace janssen;
   static const std::string path = fuzz::scratch_path("state.h5");
   if (size > 0 && (data[0] & 2) != 0) {  // hostile values in a well-formed file
-    md::FillingRecord rec = valid_files().record;
+    silo::FillingRecord rec = valid_files().record;
     for (std::size_t pos = 1; pos + 13 <= size; pos += 13) edit_record(rec, data[pos], u32(data + pos + 1), data + pos + 5);
     try {
-      md::write_filling(path, rec);
+      silo::write_filling(path, rec);
     } catch (const std::runtime_error& e) {
       check_names_file(e, path);
       return 0;
@@ -167,7 +167,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   try {
-    (void)md::read_profiles(path);
+    (void)silo::read_profiles(path);
   } catch (const std::runtime_error& e) {
     check_names_file(e, path);
   }

@@ -20,6 +20,7 @@ add_subdirectory(janssen)      # closed forms, parameters
 add_subdirectory(montecarlo)   # random streams, gamma variates, path solvers
 add_subdirectory(estimation)
 add_subdirectory(md)
+add_subdirectory(silo)         # drip filling, measurements, HDF5 files
 add_subdirectory(cli)          # the command line (janssen subcommands, pipeline, ensemble)
 add_subdirectory(reliability)  # crash and resume, file errors, numerical stress (docs/reliability.md)
 

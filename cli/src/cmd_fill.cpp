@@ -18,7 +18,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 #include "janssen_version.hpp"
 #include "scene.hpp"
 
@@ -53,24 +53,24 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   if (args.threads < 1) throw std::runtime_error("--threads " + std::to_string(args.threads) + ": expected >= 1");
   const double every = args.checkpoint_every >= 0 ? args.checkpoint_every : scene.checkpoint_every;
 
-  md::SiloFillOptions fill_opt = scene.fill;
+  silo::SiloFillOptions fill_opt = scene.fill;
   fill_opt.threads = args.threads;
-  md::Provenance prov;
+  silo::Provenance prov;
   prov.program_version = std::string("janssen ") + JANSSEN_VERSION;
   prov.seed = fill_opt.seed;
   prov.threads = args.threads;
   prov.command_line = command_line;
 
-  md::SiloFill fill = [&] {
+  silo::SiloFill fill = [&] {
     if (!args.resume) {
       if (fs::exists(checkpoint, ec) && !args.force)
         throw std::runtime_error("a checkpoint " + checkpoint + " exists; pass --resume to continue it or --force to start over");
-      return md::SiloFill(fill_opt, scene.material, scene.engine);
+      return silo::SiloFill(fill_opt, scene.material, scene.engine);
     }
     if (!fs::exists(checkpoint, ec))
       throw std::runtime_error("--resume: no checkpoint " + checkpoint + " to resume");
-    md::FillingRecord rec = md::read_filling(checkpoint);
-    md::validate_filling(rec, checkpoint);
+    silo::FillingRecord rec = silo::read_filling(checkpoint);
+    silo::validate_filling(rec, checkpoint);
     if (rec.scene_text != scene.text)
       throw std::runtime_error("--resume: the scene of " + checkpoint + " differs from --scene " + args.scene);
     if (rec.provenance.threads != args.threads)
@@ -78,14 +78,14 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
                 << args.threads << "; the result is deterministic per thread count only\n";
     prov.wall_time_seconds = rec.provenance.wall_time_seconds;
     prov.created_utc = rec.provenance.created_utc;
-    return md::SiloFill(fill_opt, scene.material, scene.engine, rec.state, rec.progress);
+    return silo::SiloFill(fill_opt, scene.material, scene.engine, rec.state, rec.progress);
   }();
 
   const double base_wall = prov.wall_time_seconds;
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto record = [&] {
-    md::FillingRecord r;
+    silo::FillingRecord r;
     r.state = fill.state();
     r.progress = fill.progress();
     r.fill = fill_opt;
@@ -104,25 +104,25 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   auto old_term = std::signal(SIGTERM, on_signal);
   bool done = false;
   try {
-    done = fill.run([&](const md::FillProgress& p) {
+    done = fill.run([&](const silo::FillProgress& p) {
       const double now = elapsed();
-      if (tty && (now - last_print >= 0.5 || p.phase == md::FillPhase::done)) {
+      if (tty && (now - last_print >= 0.5 || p.phase == silo::FillPhase::done)) {
         last_print = now;
         // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2);
         // with sleeping on the cost per step is bounded, remaining ~ (N - n)/(n - n0).
         const double n = double(p.dropped), N = double(fill_opt.particles), n0 = double(dropped0);
         const double eta = n <= n0 ? -1  // unknown yet
                            : fill_opt.sleep ? now * (N - n) / (n - n0) : now * (N * N - n * n) / (n * n - n0 * n0);
-        const char* phase = p.phase == md::FillPhase::dropping ? "filling" : p.phase == md::FillPhase::relaxing ? "relaxing" : "done";
+        const char* phase = p.phase == silo::FillPhase::dropping ? "filling" : p.phase == silo::FillPhase::relaxing ? "relaxing" : "done";
         std::fprintf(stderr, "\r%-8s dropped %llu/%llu  asleep %llu  t_sim %.3f s  KE %.3e J  max KE_i %.2e J  mean F_i/mg %.1e  wall %s  left %s   ",
                      phase, (unsigned long long)p.dropped, (unsigned long long)fill_opt.particles,
                      (unsigned long long)p.sleeping, p.time,
                      p.kinetic_energy, p.max_particle_kinetic_energy, p.mean_force_ratio, eta_text(now).c_str(),
-                     p.phase == md::FillPhase::dropping ? eta_text(eta).c_str() : "-");
+                     p.phase == silo::FillPhase::dropping ? eta_text(eta).c_str() : "-");
       }
       if (g_signal != 0) return false;
       if (every > 0 && now - last_checkpoint >= every) {
-        md::write_filling(checkpoint, record());
+        silo::write_filling(checkpoint, record());
         last_checkpoint = now;
       }
       return true;
@@ -137,12 +137,12 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   std::signal(SIGTERM, old_term);
   if (tty) std::fprintf(stderr, "\n");
   if (!done) {
-    md::write_filling(checkpoint, record());
+    silo::write_filling(checkpoint, record());
     throw std::runtime_error(fmt::format("interrupted by signal {} after {} of {} drops; checkpoint written to {}; "
                                          "continue with --resume",
                                          int(g_signal), fill.progress().dropped, fill_opt.particles, checkpoint));
   }
-  md::write_filling(args.out, record());
+  silo::write_filling(args.out, record());
   fs::remove(checkpoint, ec);
   const auto& p = fill.progress();
   if (tty || !p.relaxed)

@@ -1,5 +1,5 @@
 // `janssen measure filling.h5 --out profiles.h5 [--csv-dir DIR] [--force]`
-// Measures a complete filling (see janssen/md/measure.hpp) and writes profiles.h5 and, with
+// Measures a complete filling (see janssen/silo/measure.hpp) and writes profiles.h5 and, with
 // --csv-dir, DIR/wall.csv (x,side,normal,shear) and DIR/section.csv (x,S) in the dimensionless
 // form of the estimation. No output is replaced without --force; all outputs are checked first.
 #include <cstdio>
@@ -13,8 +13,8 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "janssen/md/measure.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/measure.hpp"
+#include "janssen/silo/state_io.hpp"
 #include "janssen_version.hpp"
 #include "scene.hpp"
 
@@ -37,21 +37,21 @@ void run_measure(const MeasureArgs& args) {
       for (const auto& p : {wall_csv, section_csv})
         if (fs::exists(p, ec)) throw std::runtime_error("output file " + p.string() + " exists; pass --force to overwrite it");
   }
-  const md::FillingRecord rec = md::read_filling(args.filling);
-  md::validate_filling(rec, args.filling);
-  if (rec.progress.phase != md::FillPhase::done)
+  const silo::FillingRecord rec = silo::read_filling(args.filling);
+  silo::validate_filling(rec, args.filling);
+  if (rec.progress.phase != silo::FillPhase::done)
     throw std::runtime_error(fmt::format("{}: the filling is incomplete ({} of {} particles dropped); finish it with "
                                          "janssen fill --resume",
                                          args.filling, rec.progress.dropped, rec.fill.particles));
   const Scene scene = parse_scene(rec.scene_text, args.filling + ":/scene", "stored");
-  const md::System sys = md::system_at_state(rec, scene.engine);
-  md::Measurement m = md::measure(md::make_snapshot(sys), scene.measure);
+  const md::System sys = silo::system_at_state(rec, scene.engine);
+  silo::Measurement m = silo::measure(silo::make_snapshot(sys), scene.measure);
   if (!scene.measure_wall_contacts) m.wall_contacts.clear();
   if (!scene.measure_sections) m.sections.clear();
 
-  md::ProfilesRecord out;
+  silo::ProfilesRecord out;
   out.measurement = m;
-  out.dimensionless = md::dimensionless(m);
+  out.dimensionless = silo::dimensionless(m);
   out.scene_text = rec.scene_text;
   out.provenance = rec.provenance;
   out.provenance.program_version = std::string("janssen ") + JANSSEN_VERSION;
@@ -62,7 +62,7 @@ void run_measure(const MeasureArgs& args) {
   if (!args.csv_dir.empty()) fs::create_directories(args.csv_dir);
   require_writable_folder(args.out);
   if (!args.csv_dir.empty()) require_writable_folder(wall_csv);
-  md::write_profiles(args.out, out);
+  silo::write_profiles(args.out, out);
   if (!args.csv_dir.empty()) try {
     write_file_atomically(wall_csv, true, [&](std::ostream& os) {
       os << "x,side,normal,shear\n";

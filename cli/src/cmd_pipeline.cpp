@@ -29,8 +29,8 @@
 #include "estimate_csv.hpp"
 #include "janssen/estimation/moving_average.hpp"
 #include "janssen/estimation/predictions.hpp"
-#include "janssen/md/measure.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/measure.hpp"
+#include "janssen/silo/state_io.hpp"
 #include "janssen/moments.hpp"
 #include "janssen/noise_parameters.hpp"
 #include "janssen_version.hpp"
@@ -95,9 +95,9 @@ void write_text(const fs::path& path, const std::function<void(std::ostream&)>& 
 // Plot-ready files of the filling: particles.csv, forces.csv (lengths / R, forces / (R^2 gamma)),
 // filling.json (the scalars of the report).
 void export_filling(const fs::path& dir, const Scene& scene, const std::string& command) {
-  const md::FillingRecord rec = md::read_filling((dir / "filling.h5").string());
-  const md::ProfilesRecord prof = md::read_profiles((dir / "profiles.h5").string());
-  const md::Measurement& m = prof.measurement;
+  const silo::FillingRecord rec = silo::read_filling((dir / "filling.h5").string());
+  const silo::ProfilesRecord prof = silo::read_profiles((dir / "profiles.h5").string());
+  const silo::Measurement& m = prof.measurement;
   const double R = m.half_width, force_scale = R * R * m.gamma;
   const auto& p = rec.state.particles;
   write_text(dir / "particles.csv", [&](std::ostream& os) {
@@ -107,7 +107,7 @@ void export_filling(const fs::path& dir, const Scene& scene, const std::string& 
          << format_double(p.b[i] / R) << ',' << format_double(p.angle[i]) << '\n';
   });
 
-  const md::System sys = md::system_at_state(rec, scene.engine);
+  const md::System sys = silo::system_at_state(rec, scene.engine);
   write_text(dir / "forces.csv", [&](std::ostream& os) {
     os << "x1,y1,x2,y2,force,kind\n";
     for (const md::Contact& c : sys.contacts()) {
@@ -251,7 +251,7 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
     bool resume = false;
     if (fs::exists(checkpoint) && !args.force) {
       try {
-        resume = md::read_filling(checkpoint.string()).scene_text == scene.text;
+        resume = silo::read_filling(checkpoint.string()).scene_text == scene.text;
       } catch (const std::exception&) {
         resume = false;  // unreadable checkpoint: start over
       }

@@ -12,12 +12,11 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <hdf5.h>
-#include <unistd.h>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "ensemble_mpi.hpp"
+#include "h5.hpp"
 #include "janssen/mc/cvode.hpp"
 #include "janssen/mc/estimators.hpp"
 #include "janssen/mc/grid.hpp"
@@ -97,64 +96,28 @@ void write_csv(std::ostream& os, const mc::MonteCarloResult& r, const std::vecto
 }
 
 // HDF5: one dataset per array (/depths, /mean, /mean_se, /mean_closed_form, ...) and attributes
-// paths, seed, threads, ranks, seconds, solver. Written to a temporary file renamed on success.
+// paths, seed, threads, ranks, seconds, h (doubles) and solver (a fixed-length string), written
+// sealed through a temporary renamed on success (silo/h5/h5.hpp).
 void write_h5(const std::filesystem::path& path, bool force, const SimulateArgs& a, const mc::MonteCarloResult& r,
               const std::vector<Column>& cols, double seconds, int ranks) {
-  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!force && fs::exists(path, ec))
+  if (!force && std::filesystem::exists(path, ec))
     throw std::runtime_error("output file " + path.string() + " exists; pass --force to overwrite it");
-  const std::string tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot create HDF5 file " + tmp);
-  bool ok = true;
-  auto dataset = [&](const std::string& name, const std::vector<double>& v) {
-    const hsize_t n = v.size();
-    hid_t space = H5Screate_simple(1, &n, nullptr);
-    hid_t d = H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    ok = ok && d >= 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
-    if (d >= 0) H5Dclose(d);
-    H5Sclose(space);
-  };
-  auto attribute = [&](const char* name, double value) {
-    hid_t space = H5Screate(H5S_SCALAR);
-    hid_t at = H5Acreate2(file, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
-    ok = ok && at >= 0 && H5Awrite(at, H5T_NATIVE_DOUBLE, &value) >= 0;
-    if (at >= 0) H5Aclose(at);
-    H5Sclose(space);
-  };
-  dataset("depths", r.depths);
-  for (const Column& c : cols) {
-    dataset(c.name, c.value);
-    dataset(c.name + "_se", c.se);
-    dataset(c.name + "_closed_form", c.closed);
-  }
-  attribute("paths", static_cast<double>(r.paths));
-  attribute("seed", static_cast<double>(a.seed));
-  attribute("threads", a.threads);
-  attribute("ranks", ranks);
-  attribute("seconds", seconds);
-  attribute("h", a.h);
-  {
-    hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, r.solver.size());
-    hid_t space = H5Screate(H5S_SCALAR);
-    hid_t at = H5Acreate2(file, "solver", type, space, H5P_DEFAULT, H5P_DEFAULT);
-    ok = ok && at >= 0 && H5Awrite(at, type, r.solver.c_str()) >= 0;
-    if (at >= 0) H5Aclose(at);
-    H5Sclose(space);
-    H5Tclose(type);
-  }
-  ok = H5Fclose(file) >= 0 && ok;
-  if (!ok) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("writing HDF5 file " + path.string() + " failed");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp + " to " + path.string());
-  }
+  silo::h5::write_atomically(path.string(), [&](silo::h5::File& f) {
+    f.write("depths", r.depths);
+    for (const Column& c : cols) {
+      f.write(c.name, c.value);
+      f.write(c.name + "_se", c.se);
+      f.write(c.name + "_closed_form", c.closed);
+    }
+    f.attr("/", "paths", static_cast<double>(r.paths));
+    f.attr("/", "seed", static_cast<double>(a.seed));
+    f.attr("/", "threads", static_cast<double>(a.threads));
+    f.attr("/", "ranks", static_cast<double>(ranks));
+    f.attr("/", "seconds", seconds);
+    f.attr("/", "h", a.h);
+    f.attr_fixed_string("/", "solver", r.solver);
+  });
 }
 
 // Default series truncation: relative bias <= 1/4 of the relative SE asked for, so the bias

@@ -19,7 +19,7 @@
 #include <toml++/toml.h>
 
 #include "cli_common.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 #include "janssen_version.hpp"
 #include "pipeline_stages.hpp"
 
@@ -175,7 +175,7 @@ RealizationOutcome run_one(const Scene& base, int index, const EnsembleRunOption
       if (fs::exists(checkpoint) && !opt.force) {
         try {
           std::lock_guard<std::mutex> lock(g_hdf5_mutex);
-          resume = md::read_filling(checkpoint.string()).scene_text == text;
+          resume = silo::read_filling(checkpoint.string()).scene_text == text;
         } catch (const std::exception&) {
           resume = false;  // unreadable checkpoint: start over
         }

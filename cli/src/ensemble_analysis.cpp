@@ -16,7 +16,7 @@
 #include "estimate_csv.hpp"
 #include "janssen/estimation/moving_average.hpp"
 #include "janssen/estimation/predictions.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 
 namespace janssen::cli {
 
@@ -70,7 +70,7 @@ struct Realization {
   bool estimated = false;
   estimation::WallContacts wall;
   estimation::CrossSections sections;
-  md::Measurement measurement;
+  silo::Measurement measurement;
   bool relaxed = false;
 };
 
@@ -182,8 +182,8 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
     EstimationInput in = read_profiles_input(dir / "profiles.h5");
     r.wall = std::move(in.wall);
     r.sections = std::move(in.sections);
-    r.measurement = md::read_profiles((dir / "profiles.h5").string()).measurement;
-    r.relaxed = md::read_filling((dir / "filling.h5").string()).progress.relaxed;
+    r.measurement = silo::read_profiles((dir / "profiles.h5").string()).measurement;
+    r.relaxed = silo::read_filling((dir / "filling.h5").string()).progress.relaxed;
     if (r.sections.x.empty()) throw std::runtime_error((dir / "section.csv").string() + ": no cross-sections");
     reals.push_back(std::move(r));
   }

@@ -1,6 +1,6 @@
 #include "estimate_csv.hpp"
 
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -195,7 +195,7 @@ std::vector<double> parse_pair(const std::string& text, const std::string& optio
 }
 
 EstimationInput read_profiles_input(const std::filesystem::path& path) {
-  const janssen::md::ProfilesRecord prof = janssen::md::read_profiles(path.string());
+  const janssen::silo::ProfilesRecord prof = janssen::silo::read_profiles(path.string());
   EstimationInput in;
   for (const auto& w : prof.dimensionless.wall)
     in.wall.add(w.x, w.right ? janssen::estimation::Side::right : janssen::estimation::Side::left, w.normal, w.shear);

@@ -187,10 +187,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   {
     TableReader t(sub("trigger"), "trigger.", source);
-    f.trigger = t.choice<md::DropTrigger>("kind", f.trigger,
-                                          {{"mean_kinetic_energy", md::DropTrigger::mean_kinetic_energy},
-                                           {"max_kinetic_energy", md::DropTrigger::max_kinetic_energy},
-                                           {"last_particle_at_rest", md::DropTrigger::last_particle_at_rest}});
+    f.trigger = t.choice<silo::DropTrigger>("kind", f.trigger,
+                                          {{"mean_kinetic_energy", silo::DropTrigger::mean_kinetic_energy},
+                                           {"max_kinetic_energy", silo::DropTrigger::max_kinetic_energy},
+                                           {"last_particle_at_rest", silo::DropTrigger::last_particle_at_rest}});
     f.ke_per_particle = t.number("ke_per_particle", f.ke_per_particle, 0, inf, true, "a value > 0 [J]");
     f.ke_max = t.number("ke_max", f.ke_max, 0, inf, true, "a value > 0 [J]");
     f.check_interval = t.number("check_interval", f.check_interval, 0, inf, true, "a value > 0 [s]");

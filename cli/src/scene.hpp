@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "janssen/md/material.hpp"
-#include "janssen/md/measure.hpp"
+#include "janssen/silo/measure.hpp"
 #include "janssen/md/options.hpp"
-#include "janssen/md/silo_fill.hpp"
+#include "janssen/silo/silo_fill.hpp"
 
 namespace janssen::cli {
 
@@ -18,10 +18,10 @@ struct Scene {
   std::string name;          // `name` key (default: the file stem or built-in name)
   std::string description;
   std::string text;          // the TOML source as read (stored in filling.h5)
-  md::SiloFillOptions fill;  // silo, particles, seed, release, trigger, time steps, relaxation
+  silo::SiloFillOptions fill;  // silo, particles, seed, release, trigger, time steps, relaxation
   md::Material material;
   md::Options engine;        // integrator, slip, ellipse force, skin (time step/threads set by the fill)
-  md::MeasureOptions measure;
+  silo::MeasureOptions measure;
   bool measure_wall_contacts = true;  // [measure] wall_contacts
   bool measure_sections = true;       // [measure] sections
   double checkpoint_every = 0;        // [output] checkpoint_every: wall seconds between checkpoints, 0 = off

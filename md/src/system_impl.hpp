@@ -17,7 +17,7 @@
 #include "check.hpp"
 
 // The cheap part of the ellipse pair kernel is inlined into the force loop, the contact part kept
-// out of line (inlining all of it was slower).
+// out of line (docs/md.md, "Neighbours, threads, determinism").
 #if defined(__GNUC__)
 #define JANSSEN_MD_ALWAYS_INLINE inline __attribute__((always_inline))
 #define JANSSEN_MD_NOINLINE __attribute__((noinline))

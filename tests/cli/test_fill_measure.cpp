@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 
 namespace fs = std::filesystem;
 
@@ -46,8 +46,8 @@ TEST_CASE("fill/measure: the tiny scene fills, measures and exports the estimati
   run("fill --scene tiny --out " + filling);
   REQUIRE(fs::exists(filling));
   CHECK(!fs::exists(filling + ".checkpoint"));
-  const janssen::md::FillingRecord rec = janssen::md::read_filling(filling);
-  CHECK(rec.progress.phase == janssen::md::FillPhase::done);
+  const janssen::silo::FillingRecord rec = janssen::silo::read_filling(filling);
+  CHECK(rec.progress.phase == janssen::silo::FillPhase::done);
   CHECK(rec.scene_text.find("name = \"tiny\"") != std::string::npos);
   CHECK(rec.provenance.threads == 1);
 
@@ -57,7 +57,7 @@ TEST_CASE("fill/measure: the tiny scene fills, measures and exports the estimati
   CHECK(section.rfind("x,S\n", 0) == 0);
   CHECK(std::count(wall.begin(), wall.end(), '\n') > 1);
   CHECK(std::count(section.begin(), section.end(), '\n') > 1);
-  const janssen::md::ProfilesRecord p = janssen::md::read_profiles(profiles);
+  const janssen::silo::ProfilesRecord p = janssen::silo::read_profiles(profiles);
   CHECK(std::abs(p.measurement.balance_relative) < 1e-3);
 
   SECTION("existing outputs are not replaced without --force") {

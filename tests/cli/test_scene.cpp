@@ -39,7 +39,7 @@ TEST_CASE("scene: every built-in scene parses and matches the paper's Table 1", 
 
 TEST_CASE("scene: an empty scene takes every default", "[md]") {
   const Scene s = parse_scene("", "empty.toml", "empty");
-  const janssen::md::SiloFillOptions d;
+  const janssen::silo::SiloFillOptions d;
   CHECK(s.name == "empty");
   CHECK(s.fill.particles == d.particles);
   CHECK(s.fill.half_width == d.half_width);
@@ -47,7 +47,7 @@ TEST_CASE("scene: an empty scene takes every default", "[md]") {
   CHECK(s.fill.trigger == d.trigger);
   CHECK(s.fill.seed == 1);
   CHECK(s.checkpoint_every == 0);
-  CHECK(s.measure.section_spacing == janssen::md::MeasureOptions{}.section_spacing);
+  CHECK(s.measure.section_spacing == janssen::silo::MeasureOptions{}.section_spacing);
 }
 
 TEST_CASE("scene: an unknown key is an error naming the key and its position", "[md]") {

@@ -13,7 +13,8 @@ if(NOT CMAKE_MATCH_1)
   message(FATAL_ERROR "README.md has no ```cpp example block")
 endif()
 file(MAKE_DIRECTORY ${WORK_DIR}/src)
-file(COPY ${SOURCE_DIR}/tests/consumer/CMakeLists.txt DESTINATION ${WORK_DIR}/src)
+file(COPY ${SOURCE_DIR}/tests/consumer/CMakeLists.txt ${SOURCE_DIR}/tests/consumer/silo_consumer.cpp
+     DESTINATION ${WORK_DIR}/src)
 file(WRITE ${WORK_DIR}/src/main.cpp "${CMAKE_MATCH_1}")
 
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build -G ${GENERATOR}
@@ -30,4 +31,9 @@ execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc OUTPUT_VAR
 message(STATUS "consumer printed:\n${out}")
 if(rc)
   message(FATAL_ERROR "the consumer program failed: ${rc}")
+endif()
+execute_process(COMMAND ${WORK_DIR}/build/silo_consumer ${WORK_DIR}/filling.h5 RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message(STATUS "silo_consumer printed:\n${out}")
+if(rc)
+  message(FATAL_ERROR "the silo consumer program failed: ${rc}")
 endif()

@@ -3,10 +3,5 @@ janssen_add_catch_test(test_md
   SOURCES test_md_laws.cpp test_md_geometry.cpp test_md_dynamics.cpp
   LIBS janssen::md janssen_random123 OpenMP::OpenMP_CXX
   LABELS md)
-
-# silo
-janssen_add_catch_test(test_silo_measure SOURCES test_silo_measure.cpp LIBS janssen::md LABELS md)
-janssen_add_catch_test(test_silo_state_io SOURCES test_silo_state_io.cpp LIBS janssen::md LABELS md)
-janssen_add_catch_test(test_silo_fill SOURCES test_silo_fill.cpp LIBS janssen::md LABELS md)
 janssen_add_catch_test(test_md_sleep SOURCES test_md_sleep.cpp LIBS janssen::md janssen_random123 LABELS md)
 janssen_add_catch_test(test_md_wall_shear SOURCES test_md_wall_shear.cpp LIBS janssen::md LABELS md)

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <vector>
 
 #include "janssen/md/system.hpp"
 
@@ -48,6 +50,17 @@ inline void add_lattice(janssen::md::System& sys, std::size_t n, double half_wid
     s.b = b;
     sys.add_particle(s);
   }
+}
+
+// Bitwise equality of two arrays, and of the dynamic arrays of two particle sets (positions,
+// velocities, forces).
+inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+inline bool identical(const janssen::md::Particles& p, const janssen::md::Particles& q) {
+  return same_bits(p.x, q.x) && same_bits(p.y, q.y) && same_bits(p.angle, q.angle) && same_bits(p.vx, q.vx) &&
+         same_bits(p.vy, q.vy) && same_bits(p.omega, q.omega) && same_bits(p.fx, q.fx) && same_bits(p.fy, q.fy) &&
+         same_bits(p.torque, q.torque);
 }
 
 }  // namespace md_test

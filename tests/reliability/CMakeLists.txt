@@ -1,7 +1,7 @@
 # Reliability (docs/reliability.md): numerical stress, the DEM near its stability limit, crash and
 # resume of `janssen fill`, file errors of fill/measure/estimate/moments.
 janssen_add_catch_test(test_numerical_stress SOURCES test_numerical_stress.cpp LIBS janssen::core LABELS reliability)
-janssen_add_catch_test(test_dem_stability SOURCES test_dem_stability.cpp LIBS janssen::md LABELS reliability md)
+janssen_add_catch_test(test_dem_stability SOURCES test_dem_stability.cpp LIBS janssen::silo LABELS reliability md)
 
 # LD_PRELOAD shim widening the moment between a checkpoint temporary and its rename.
 add_library(janssen_slow_rename SHARED slow_rename.c)
@@ -34,7 +34,7 @@ set(_replay_state_h5 corpus/state_h5/filling_intact corpus/state_h5/profiles_int
     regressions/state_h5/ubsan-huge-silo-width-column-count)
 foreach(_t scene estimate_csv moments_csv state_h5)
   add_executable(replay_${_t} ${_fuzz}/fuzz_${_t}.cpp ${_fuzz}/replay_main.cpp)
-  target_link_libraries(replay_${_t} PRIVATE janssen_cli janssen::md)
+  target_link_libraries(replay_${_t} PRIVATE janssen_cli janssen::silo)
   set_target_properties(replay_${_t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   list(TRANSFORM _replay_${_t} PREPEND ${_fuzz}/ OUTPUT_VARIABLE _inputs)
   add_test(NAME fuzz_inputs_of_${_t}_are_handled_cleanly COMMAND replay_${_t} ${_inputs})

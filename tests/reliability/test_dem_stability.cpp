@@ -10,9 +10,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "janssen/md/silo_fill.hpp"
+#include "janssen/silo/silo_fill.hpp"
 
 using namespace janssen::md;
+using namespace janssen::silo;
 
 namespace {
 

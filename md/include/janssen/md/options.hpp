@@ -28,22 +28,17 @@ struct Options {
   Integrator integrator = Integrator::velocity_verlet;
   int threads = 1;                       // OpenMP threads for the force loop (>= 1)
   // Threads actually used by a step() call: min(threads, max(1, awake / min_awake_per_thread)),
-  // awake = particles not asleep when the call starts; 0 = always `threads`. Each step passes
-  // 4-5 barriers, which cost more than the work of a few hundred particles: the sleeping `quick`
-  // fill (about 100 awake while dropping) took 75 s wall on 2 threads against 58 s on 1 without
-  // this (docs/benchmarks.md). Results are bit-identical for any thread count either way.
+  // awake = particles not asleep when the call starts; 0 = always `threads` (each step passes 4-5
+  // barriers: docs/md.md, "Neighbours, threads, determinism"). Results do not depend on it.
   std::size_t min_awake_per_thread = 256;
   double neighbour_skin = 0.002;         // Verlet-list skin [m]; rebuild when a particle moved skin/2
   // Stability check: refuse dt > max_time_step_fraction * pair_stable_time_step (system.hpp), the
-  // Verlet limit of the stiffest damped contact mode. 0.49 keeps the disk bound of the LAMMPS dt
-  // scan on a 2601-disk bed (7.44e-5 s: 7e-5 stays quiet, 1e-4 heats; limit 1.52e-4 s); for
-  // e = 1.21, 2.25, 3.00, 4.00 it accepts up to 6.67e-5, 4.92e-5, 3.98e-5, 3.40e-5 s (at 7e-5 s
-  // e = 2.25 piles ring, docs/md.md).
+  // Verlet limit of the stiffest damped contact mode (the bounds per shape: docs/md.md, "Integration").
   double max_time_step_fraction = 0.49;
   bool allow_unstable_time_step = false; // true: skip the check (e.g. the paper's dt = 1e-4 phase)
   TangentialSlip tangential_slip = TangentialSlip::reset_to_cap;
   EllipseForce ellipse_force = EllipseForce::contact_normal;
-  // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (paper, LAMMPS).
+  // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (the paper's law).
   bool clamp_attractive_normal_force = false;  // true: Fn = max(Fn, 0)
   int pw_max_iterations = 60;            // Perram-Wertheim maximiser (Newton + bisection)
   // Perram-Wertheim converged when the Newton step delta on lambda is below this; the result is
@@ -54,9 +49,7 @@ struct Options {
   // particle sleeps. A sleeper wakes when an awake particle touching it moves at the contact point
   // faster than wake_speed [m/s] (an impact), or when its net force has changed by more than
   // wake_force_ratio m g (torque: wake_force_ratio m g a) since it fell asleep (a changed load).
-  // Both are needed: with the speed rule alone the relaxed filling's statistics changed (docs/md.md,
-  // validation). At dt = 7e-5 s an ellipse pile rings at the step frequency (net force per particle
-  // ~20-100 m g alternating), so the force rule wakes every sleeper there: use dt <= 5e-5 s.
+  // Why both, and the time steps they suit: docs/md.md, "Sleeping particles".
   double wake_speed = 0.05;
   double wake_force_ratio = 0.2;
 

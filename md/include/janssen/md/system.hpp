@@ -41,16 +41,13 @@ struct State {
 // Undamped contact time pi / omega of two congruent particles (semi-axes a >= b, mass m, inertia
 // I = m (a^2 + b^2)/4) in their normal mode, omega^2 = k (2/m + 2 (a - b)^2 / I) [s]: the lever arm
 // of the normal force about a centre is at most a - b, so ellipses rotate under it. Disks (a = b):
-// pi sqrt(m / 2k) = 5.24e-4 s for the paper's material; e = 1.21, 2.25, 3.00, 4.00: 0.966, 0.702,
-// 0.620, 0.566 x that.
+// pi sqrt(m / 2k) (values for the paper's shapes: docs/md.md, "Integration").
 double pair_contact_time(const Material& material, double a, double b);
 // Velocity-Verlet stability limit of the stiffest contact mode of such particles [s]: the minimum of
 // 2/w (sqrt(1 + z^2) - z), z = g / 2w, over the pair normal mode (w^2 = k/m_eff, g = nu/m_eff), the
 // pair tangential mode (alpha k, undamped, lever <= a) and the same two against a wall (wall
-// tangential damper). Paper material: disks 1.52e-4 s (the damped wall tangential mode binds);
-// e = 1.21: 1.36e-4 s (same); e = 2.25, 3.00, 4.00: 1.00e-4, 8.13e-5, 6.94e-5 s (the damped pair
-// normal mode binds). The engine accepts dt up to
-// Options::max_time_step_fraction times this.
+// tangential damper). The engine accepts dt up to Options::max_time_step_fraction times this
+// (values for the paper's shapes: docs/md.md, "Integration").
 double pair_stable_time_step(const Material& material, double a, double b);
 
 class System {

@@ -6,11 +6,12 @@
 #include <cstring>
 #include <filesystem>
 
-#include "janssen/md/measure.hpp"
-#include "janssen/md/silo_fill.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/measure.hpp"
+#include "janssen/silo/silo_fill.hpp"
+#include "janssen/silo/state_io.hpp"
 
 using namespace janssen::md;
+using namespace janssen::silo;
 namespace fs = std::filesystem;
 
 namespace {

@@ -1,21 +1,17 @@
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <ctime>
-#include <filesystem>
-#include <functional>
 #include <stdexcept>
-#include <system_error>
 #include <type_traits>
 #include <vector>
 
-#include <unistd.h>
 
 #include "h5.hpp"
 #include "janssen/md/particles.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 namespace {
 
@@ -28,22 +24,6 @@ std::string now_utc() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
-}
-
-// Writes through a temporary beside `path`, renamed onto it only after a clean close.
-void atomically(const std::string& path, const std::function<void(h5::File&)>& body) {
-  namespace fs = std::filesystem;
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::error_code ec;
-  try {
-    h5::File f = h5::File::create(tmp);
-    body(f);
-    f.close();
-    fs::rename(tmp, path);
-  } catch (...) {
-    fs::remove(tmp, ec);
-    throw;
-  }
 }
 
 void write_provenance(h5::File& f, const Provenance& p) {
@@ -95,14 +75,14 @@ const char* phase_name(FillPhase p) {
 // The particle arrays, in the order of Particles.
 struct Column {
   const char* name;
-  std::vector<double> Particles::*member;
+  std::vector<double> md::Particles::*member;
 };
 const Column particle_columns[] = {
-    {"x", &Particles::x},       {"y", &Particles::y},       {"angle", &Particles::angle},
-    {"vx", &Particles::vx},     {"vy", &Particles::vy},     {"omega", &Particles::omega},
-    {"a", &Particles::a},       {"b", &Particles::b},       {"mass", &Particles::mass},
-    {"inertia", &Particles::inertia}, {"fx", &Particles::fx}, {"fy", &Particles::fy},
-    {"torque", &Particles::torque}};
+    {"x", &md::Particles::x},       {"y", &md::Particles::y},       {"angle", &md::Particles::angle},
+    {"vx", &md::Particles::vx},     {"vy", &md::Particles::vy},     {"omega", &md::Particles::omega},
+    {"a", &md::Particles::a},       {"b", &md::Particles::b},       {"mass", &md::Particles::mass},
+    {"inertia", &md::Particles::inertia}, {"fx", &md::Particles::fx}, {"fy", &md::Particles::fy},
+    {"torque", &md::Particles::torque}};
 
 // Fill options and material as attributes: (name, member) tables keep writer and reader in step.
 struct DoubleField {
@@ -131,15 +111,15 @@ const DoubleField fill_doubles[] = {
     {"relax_max_time", &SiloFillOptions::relax_max_time}};
 struct MaterialField {
   const char* name;
-  double Material::*member;
+  double md::Material::*member;
 };
-const MaterialField material_fields[] = {{"normal_stiffness", &Material::normal_stiffness},
-                                         {"normal_damping", &Material::normal_damping},
-                                         {"tangential_ratio", &Material::tangential_ratio},
-                                         {"friction", &Material::friction},
-                                         {"wall_tangential_damping", &Material::wall_tangential_damping},
-                                         {"mass", &Material::mass},
-                                         {"gravity", &Material::gravity}};
+const MaterialField material_fields[] = {{"normal_stiffness", &md::Material::normal_stiffness},
+                                         {"normal_damping", &md::Material::normal_damping},
+                                         {"tangential_ratio", &md::Material::tangential_ratio},
+                                         {"friction", &md::Material::friction},
+                                         {"wall_tangential_damping", &md::Material::wall_tangential_damping},
+                                         {"mass", &md::Material::mass},
+                                         {"gravity", &md::Material::gravity}};
 
 // Vectors of records stored as one dataset per field: (dataset name, member) tables keep writer and
 // reader in step. Stored element type of a member: enums as their underlying type, std::size_t as
@@ -199,11 +179,11 @@ struct FieldReader {
 };
 
 // Contact records in /state/contacts, in file order (kind, i, j, then the doubles).
-const RecordField<ContactHistory, ContactKind> contact_kind = {"kind", &ContactHistory::kind};
-const RecordField<ContactHistory, std::uint32_t> contact_indices[] = {{"i", &ContactHistory::i},
-                                                                      {"j", &ContactHistory::j}};
-const RecordField<ContactHistory, double> contact_doubles[] = {
-    {"tangential_displacement", &ContactHistory::tangential_displacement}, {"lambda", &ContactHistory::lambda}};
+const RecordField<md::ContactHistory, md::ContactKind> contact_kind = {"kind", &md::ContactHistory::kind};
+const RecordField<md::ContactHistory, std::uint32_t> contact_indices[] = {{"i", &md::ContactHistory::i},
+                                                                      {"j", &md::ContactHistory::j}};
+const RecordField<md::ContactHistory, double> contact_doubles[] = {
+    {"tangential_displacement", &md::ContactHistory::tangential_displacement}, {"lambda", &md::ContactHistory::lambda}};
 // Profiles: /sections, /love_weber (the doubles, then particles), /dimensionless/sections.
 const RecordField<Section, double> section_fields[] = {
     {"height", &Section::height}, {"depth", &Section::depth}, {"sigma_v", &Section::sigma_v}};
@@ -219,7 +199,7 @@ const RecordField<DimensionlessSection, double> dimensionless_section_fields[] =
 }  // namespace
 
 void write_filling(const std::string& path, const FillingRecord& r) {
-  atomically(path, [&](h5::File& f) {
+  h5::write_atomically(path, [&](h5::File& f) {
     f.attr("/", "format", std::string("janssen-filling"));
     f.attr("/", "format_version", format_version);
     write_provenance(f, r.provenance);
@@ -243,9 +223,9 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.create_group("/parameters/material");
     for (const auto& m : material_fields) f.attr("/parameters/material", m.name, r.material.*(m.member));
 
-    const State& s = r.state;
+    const md::State& s = r.state;
     f.create_group("/state/particles");
-    f.attr("/state", "shape", std::string(s.shape == ShapeKind::disk ? "disk" : "ellipse"));
+    f.attr("/state", "shape", std::string(s.shape == md::ShapeKind::disk ? "disk" : "ellipse"));
     f.attr("/state", "time", s.time);
     f.attr("/state", "steps", std::int64_t(s.steps));
     f.attr("/state/particles", "count", std::int64_t(s.particles.size()));
@@ -288,18 +268,18 @@ void validate_filling(const FillingRecord& r, const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": /parameters: " + e.what());
   }
-  const Particles& q = r.state.particles;
+  const md::Particles& q = r.state.particles;
   for (const auto& c : particle_columns)
     for (std::size_t i = 0; i < (q.*(c.member)).size(); ++i) {
       const double v = (q.*(c.member))[i];
-      const bool positive = c.member == &Particles::a || c.member == &Particles::b || c.member == &Particles::mass ||
-                            c.member == &Particles::inertia;
+      const bool positive = c.member == &md::Particles::a || c.member == &md::Particles::b || c.member == &md::Particles::mass ||
+                            c.member == &md::Particles::inertia;
       if (!std::isfinite(v) || (positive && !(v > 0)))
         throw std::runtime_error(path + ": /state/particles/" + c.name + "[" + std::to_string(i) + "] = " +
                                  std::to_string(v) + (positive ? " is not finite and > 0" : " is not finite"));
     }
   // Every particle of a filling has the semi-axes of its fill options and the material's mass.
-  const auto [a, b] = semi_axes_for_aspect(r.fill.aspect, r.fill.ab_product);
+  const auto [a, b] = md::semi_axes_for_aspect(r.fill.aspect, r.fill.ab_product);
   for (std::size_t i = 0; i < q.size(); ++i)
     if (q.a[i] != a || q.b[i] != b || q.mass[i] != r.material.mass || q.inertia[i] != q.mass[i] * (a * a + b * b) / 4.0)
       throw std::runtime_error(path + ": /state/particles a, b, mass, inertia [" + std::to_string(i) +
@@ -307,7 +287,7 @@ void validate_filling(const FillingRecord& r, const std::string& path) {
                                ", b = " + std::to_string(b) + ", mass = " + std::to_string(r.material.mass) + ")");
   if (!std::isfinite(r.state.time)) throw std::runtime_error(path + ": /state@time is not finite");
   for (std::size_t k = 0; k < r.state.contacts.size(); ++k) {
-    const ContactHistory& c = r.state.contacts[k];
+    const md::ContactHistory& c = r.state.contacts[k];
     if (!std::isfinite(c.tangential_displacement) || !std::isfinite(c.lambda))
       throw std::runtime_error(path + ": /state/contacts entry " + std::to_string(k) + " is not finite");
   }
@@ -344,11 +324,11 @@ FillingRecord read_filling(const std::string& path) {
   }
   for (const auto& m : material_fields) r.material.*(m.member) = f.attr_double("/parameters/material", m.name);
 
-  State& s = r.state;
+  md::State& s = r.state;
   const std::string shape = f.attr_string("/state", "shape");
   if (shape != "disk" && shape != "ellipse")
     throw std::runtime_error(path + ": /state@shape = \"" + shape + "\" is not disk or ellipse");
-  s.shape = shape == "disk" ? ShapeKind::disk : ShapeKind::ellipse;
+  s.shape = shape == "disk" ? md::ShapeKind::disk : md::ShapeKind::ellipse;
   s.time = f.attr_double("/state", "time");
   s.steps = std::uint64_t(f.attr_int("/state", "steps"));
   const auto n = std::size_t(f.attr_int("/state/particles", "count"));
@@ -368,7 +348,7 @@ FillingRecord read_filling(const std::string& path) {
   }
   const auto nc = std::size_t(f.attr_int("/state/contacts", "count"));
   s.contacts.resize(nc);
-  FieldReader<ContactHistory> contacts{f, "/state/contacts/", s.contacts, true};
+  FieldReader<md::ContactHistory> contacts{f, "/state/contacts/", s.contacts, true};
   contacts(contact_kind);
   for (const auto& c : contact_indices) contacts(c);
   for (const auto& c : contact_doubles) contacts(c);
@@ -403,7 +383,7 @@ FillingRecord read_filling(const std::string& path) {
 }
 
 void write_profiles(const std::string& path, const ProfilesRecord& r) {
-  atomically(path, [&](h5::File& f) {
+  h5::write_atomically(path, [&](h5::File& f) {
     f.attr("/", "format", std::string("janssen-profiles"));
     f.attr("/", "format_version", format_version);
     write_provenance(f, r.provenance);
@@ -524,10 +504,10 @@ ProfilesRecord read_profiles(const std::string& path) {
   return r;
 }
 
-System system_at_state(const FillingRecord& record, Options engine) {
+md::System system_at_state(const FillingRecord& record, md::Options engine) {
   engine.time_step = record.fill.relax_time_step;
   engine.allow_unstable_time_step = true;
-  return System(record.state, record.material, engine, silo_walls(record.fill.half_width));
+  return md::System(record.state, record.material, engine, md::silo_walls(record.fill.half_width));
 }
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

@@ -1,4 +1,4 @@
-#include "janssen/md/silo_fill.hpp"
+#include "janssen/silo/silo_fill.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,12 +13,12 @@
 
 #include "check.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 namespace {
 
 void require(bool ok, const char* field, double value, const char* constraint) {
-  detail::require_field("SiloFillOptions", ok, field, value, constraint);
+  if (!ok) detail::bad("janssen::silo::SiloFillOptions", std::string("field ") + field, value, constraint);
 }
 
 bool pos(double v) { return std::isfinite(v) && v > 0; }
@@ -74,8 +74,8 @@ constexpr double pi = 3.141592653589793238462643383279502884;
 // Uniform in [0, 1) from the top 53 bits.
 double unit(std::uint64_t u) { return double(u >> 11) * 0x1.0p-53; }
 
-Options engine_for(const Options& base, const SiloFillOptions& f, double dt) {
-  Options o = base;
+md::Options engine_for(const md::Options& base, const SiloFillOptions& f, double dt) {
+  md::Options o = base;
   o.time_step = dt;
   o.threads = f.threads;
   o.allow_unstable_time_step = base.allow_unstable_time_step || f.allow_unstable_time_step;
@@ -90,20 +90,20 @@ std::uint64_t steps_per_check(double interval, double dt) {
 
 struct SiloFill::Impl {
   SiloFillOptions opt;
-  Options engine;
-  System sys;
+  md::Options engine;
+  md::System sys;
   FillProgress prog;
   double a = 0, b = 0;
   std::size_t last_index = 0;
 
-  Impl(const SiloFillOptions& o, const Options& e, System s)
+  Impl(const SiloFillOptions& o, const md::Options& e, md::System s)
       : opt(o), engine(e), sys(std::move(s)) {
-    std::tie(a, b) = semi_axes_for_aspect(o.aspect, o.ab_product);
+    std::tie(a, b) = md::semi_axes_for_aspect(o.aspect, o.ab_product);
   }
 
   // Per-particle kinetic energies: total and maximum; the last particle's; max |F_i| / (m_i g).
   void kinetic(double& total, double& max, double& last, double& force_ratio, double& mean_force_ratio) const {
-    const Particles& p = sys.particles();
+    const md::Particles& p = sys.particles();
     const double g = sys.material().gravity;
     total = 0;
     max = 0;
@@ -128,7 +128,7 @@ struct SiloFill::Impl {
   // release_spin). A total kinetic energy above 10 sum_i E_i, or not finite, means the integration
   // is injecting energy: std::runtime_error naming the time step.
   void check_energy(double total, double dt) const {
-    const Particles& p = sys.particles();
+    const md::Particles& p = sys.particles();
     const double g = sys.material().gravity;
     const double height = top() + (opt.release_gap + 1) * a;
     double bound = 0;
@@ -138,7 +138,7 @@ struct SiloFill::Impl {
     if (total <= 10 * bound) return;
     char msg[640];
     std::snprintf(msg, sizeof msg,
-                  "janssen::md::SiloFill: kinetic energy %.6g J at t = %.6g s exceeds 10 x the energy the %zu particles "
+                  "janssen::silo::SiloFill: kinetic energy %.6g J at t = %.6g s exceeds 10 x the energy the %zu particles "
                   "can have gained (%.6g J): the integration is unstable; the likely cause is the time step %.6g s "
                   "against the stability limit %.6g s (max_time_step_fraction x md::pair_stable_time_step; contact time %.6g s)%s",
                   total, sys.time(), p.size(), bound, dt, sys.max_stable_time_step(), sys.contact_time(),
@@ -150,7 +150,7 @@ struct SiloFill::Impl {
 
   // Highest particle point (the floor y = 0 when empty).
   double top() const {
-    const Particles& p = sys.particles();
+    const md::Particles& p = sys.particles();
     double t = 0;
     for (std::size_t i = 0; i < p.size(); ++i) t = std::max(t, p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]));
     return t;
@@ -158,7 +158,7 @@ struct SiloFill::Impl {
 
   // The sleep rule of SiloFillOptions::sleep (state only, no history).
   void put_to_sleep() {
-    const Particles& p = sys.particles();
+    const md::Particles& p = sys.particles();
     const double below = top() - opt.sleep_depth * a, g = sys.material().gravity;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (sys.sleeping(i) || !(p.y[i] < below)) continue;
@@ -175,11 +175,11 @@ struct SiloFill::Impl {
   void drop() {
     const double top = this->top();
     using rng = r123::Philox4x64;
-    const rng::key_type key = {{opt.seed, streams::silo_drop}};
+    const rng::key_type key = {{opt.seed, md::streams::silo_drop}};
     const rng::ctr_type c0 = {{prog.dropped, 0, 0, 0}}, c1 = {{prog.dropped, 1, 0, 0}};
     rng gen;
     const rng::ctr_type r0 = gen(c0, key), r1 = gen(c1, key);
-    ParticleSpec spec;
+    md::ParticleSpec spec;
     spec.a = a;
     spec.b = b;
     spec.x = opt.release_jitter * a * (2 * unit(r1[0]) - 1);
@@ -241,7 +241,7 @@ struct SiloFill::Impl {
           total / n < opt.relax_ke_per_particle && max < opt.relax_ke_max && mean_force_ratio < opt.relax_force_ratio;
       prog.quiet_checks = quiet ? prog.quiet_checks + 1 : 0;
       if (opt.relax_quench) {
-        const Particles& q = sys.particles();
+        const md::Particles& q = sys.particles();
         for (std::size_t i = 0; i < q.size(); ++i) {
           const double power = q.fx[i] * q.vx[i] + q.fy[i] * q.vy[i] + q.torque[i] * q.omega[i];
           if (power < 0) {
@@ -261,25 +261,25 @@ struct SiloFill::Impl {
   }
 };
 
-SiloFill::SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine) {
+SiloFill::SiloFill(const SiloFillOptions& options, const md::Material& material, const md::Options& engine) {
   options.validate();
   impl_ = std::make_unique<Impl>(options, engine,
-                                 System(ShapeKind(options.aspect == 1.0 ? ShapeKind::disk : ShapeKind::ellipse), material,
+                                 md::System(md::ShapeKind(options.aspect == 1.0 ? md::ShapeKind::disk : md::ShapeKind::ellipse), material,
                                         engine_for(engine, options, options.fill_time_step),
-                                        silo_walls(options.half_width)));
+                                        md::silo_walls(options.half_width)));
   impl_->drop();
 }
 
-SiloFill::SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine, const State& state,
+SiloFill::SiloFill(const SiloFillOptions& options, const md::Material& material, const md::Options& engine, const md::State& state,
                    const FillProgress& progress) {
   options.validate();
   if (progress.dropped != state.particles.size())
-    throw std::invalid_argument("janssen::md::SiloFill: argument progress.dropped = " + std::to_string(progress.dropped) +
+    throw std::invalid_argument("janssen::silo::SiloFill: argument progress.dropped = " + std::to_string(progress.dropped) +
                                 " is invalid: expected the number of particles in the state (" +
                                 std::to_string(state.particles.size()) + ")");
   const double dt = progress.phase == FillPhase::dropping ? options.fill_time_step : options.relax_time_step;
   impl_ = std::make_unique<Impl>(options, engine,
-                                 System(state, material, engine_for(engine, options, dt), silo_walls(options.half_width)));
+                                 md::System(state, material, engine_for(engine, options, dt), md::silo_walls(options.half_width)));
   impl_->prog = progress;
   impl_->last_index = state.particles.size() == 0 ? 0 : state.particles.size() - 1;
 }
@@ -297,10 +297,10 @@ bool SiloFill::run(const std::function<bool(const FillProgress&)>& on_check) {
 }
 
 const FillProgress& SiloFill::progress() const { return impl_->prog; }
-const System& SiloFill::system() const { return impl_->sys; }
-State SiloFill::state() const { return impl_->sys.state(); }
+const md::System& SiloFill::system() const { return impl_->sys; }
+md::State SiloFill::state() const { return impl_->sys.state(); }
 const SiloFillOptions& SiloFill::options() const { return impl_->opt; }
 double SiloFill::a() const { return impl_->a; }
 double SiloFill::b() const { return impl_->b; }
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

@@ -1,4 +1,4 @@
-#include "janssen/md/measure.hpp"
+#include "janssen/silo/measure.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,26 +6,19 @@
 #include <stdexcept>
 #include <string>
 
-#include "janssen/md/silo_fill.hpp"
+#include "janssen/silo/silo_fill.hpp"
 #include "janssen/md/walls.hpp"
 
-namespace janssen::md {
+#include "check.hpp"
+
+namespace janssen::silo {
 
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-[[noreturn]] void bad(const char* function, const std::string& what, double value, const char* constraint) {
-  throw std::invalid_argument(std::string(function) + ": " + what + " = " + num(value) + " is invalid: expected " +
-                              constraint);
-}
+using detail::bad;
 
 void check_snapshot(const PileSnapshot& s) {
-  const char* fn = "janssen::md::measure";
+  const char* fn = "janssen::silo::measure";
   const std::size_t n = s.centre.size();
   if (n == 0) bad(fn, "argument snapshot.centre.size()", 0, "at least one particle");
   if (s.top.size() != n) bad(fn, "argument snapshot.top.size()", double(s.top.size()), "the number of centres");
@@ -92,18 +85,18 @@ double top_surface(const PileSnapshot& s) {
 
 }  // namespace
 
-PileSnapshot make_snapshot(const System& sys) {
+PileSnapshot make_snapshot(const md::System& sys) {
   const auto& w = sys.walls();
-  const bool silo = w.size() == 3 && w[silo_floor].nx == 0 && w[silo_floor].ny == 1 && w[silo_left_wall].nx == 1 &&
-                    w[silo_left_wall].ny == 0 && w[silo_right_wall].nx == -1 && w[silo_right_wall].ny == 0;
-  if (!silo) bad("janssen::md::make_snapshot", "argument system.walls().size()", double(w.size()), "the silo_walls() layout");
+  const bool silo = w.size() == 3 && w[md::silo_floor].nx == 0 && w[md::silo_floor].ny == 1 && w[md::silo_left_wall].nx == 1 &&
+                    w[md::silo_left_wall].ny == 0 && w[md::silo_right_wall].nx == -1 && w[md::silo_right_wall].ny == 0;
+  if (!silo) bad("janssen::silo::make_snapshot", "argument system.walls().size()", double(w.size()), "the silo_walls() layout");
   PileSnapshot s;
-  s.floor_y = w[silo_floor].offset;
-  s.x_left = w[silo_left_wall].offset;
-  s.x_right = -w[silo_right_wall].offset;
+  s.floor_y = w[md::silo_floor].offset;
+  s.x_left = w[md::silo_left_wall].offset;
+  s.x_right = -w[md::silo_right_wall].offset;
   s.gravity = sys.material().gravity;
   s.particle_mass = sys.material().mass;
-  const Particles& p = sys.particles();
+  const md::Particles& p = sys.particles();
   const std::size_t n = p.size();
   if (n > 0) {
     s.particle_area = 3.141592653589793238462643383279502884 * p.a[0] * p.b[0];
@@ -115,12 +108,12 @@ PileSnapshot make_snapshot(const System& sys) {
     s.centre[i] = {p.x[i], p.y[i]};
     s.top[i] = p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]);
   }
-  for (const Contact& c : sys.contacts()) {
-    if (c.kind == ContactKind::particle_particle) {
+  for (const md::Contact& c : sys.contacts()) {
+    if (c.kind == md::ContactKind::particle_particle) {
       s.pairs.push_back({c.i, c.j, {c.cx, c.cy}, {c.fx, c.fy}});
     } else {
-      const Boundary b = c.j == silo_floor ? Boundary::floor
-                         : c.j == silo_left_wall ? Boundary::left_wall
+      const Boundary b = c.j == md::silo_floor ? Boundary::floor
+                         : c.j == md::silo_left_wall ? Boundary::left_wall
                                                  : Boundary::right_wall;
       s.walls.push_back({c.i, b, {c.cx, c.cy}, {c.fx, c.fy}});
     }
@@ -131,9 +124,9 @@ PileSnapshot make_snapshot(const System& sys) {
 
 void MeasureOptions::validate() const {
   if (!(std::isfinite(section_spacing) && section_spacing > 0))
-    bad("janssen::md::MeasureOptions", "field section_spacing", section_spacing, "a finite value > 0");
+    bad("janssen::silo::MeasureOptions", "field section_spacing", section_spacing, "a finite value > 0");
   if (!(std::isfinite(love_weber_slab) && love_weber_slab > 0))
-    bad("janssen::md::MeasureOptions", "field love_weber_slab", love_weber_slab, "a finite value > 0");
+    bad("janssen::silo::MeasureOptions", "field love_weber_slab", love_weber_slab, "a finite value > 0");
 }
 
 double cut_vertical_stress(const PileSnapshot& s, double y) {
@@ -153,18 +146,17 @@ Measurement measure(const PileSnapshot& s, const MeasureOptions& options) {
   const double R = 0.5 * width;
   m.half_width = R;
   m.particles = n;
-  // Bounded work: at most 1e6 particle-wide columns of the top surface (found by fuzz/fuzz_state_h5).
+  // Bounded work: at most 1e6 particle-wide columns of the top surface.
   const double columns = width / (2.0 * s.particle_extent);
-  if (!(columns <= 1e6)) bad("janssen::md::measure", "silo width / particle size", columns, "<= 1e6");
+  if (!(columns <= 1e6)) bad("janssen::silo::measure", "silo width / particle size", columns, "<= 1e6");
   m.top_height = top_surface(s);
   m.total_weight = double(n) * s.particle_mass * s.gravity;
   const double fill_height = m.top_height - s.floor_y;
-  if (!(fill_height > 0)) bad("janssen::md::measure", "top surface height above the floor", fill_height, "> 0");
-  // Bounded work: at most 1e6 sections and slabs (a stray particle far above the pile, or a tiny
-  // spacing, once made this loop run for minutes: found by fuzz/fuzz_state_h5).
+  if (!(fill_height > 0)) bad("janssen::silo::measure", "top surface height above the floor", fill_height, "> 0");
+  // Bounded work: at most 1e6 sections and slabs (a stray particle far above the pile, or a tiny spacing).
   const double grid_points = fill_height / (std::min(options.section_spacing, options.love_weber_slab) * R);
   if (!(grid_points <= 1e6))
-    bad("janssen::md::measure", "fill height / (min(section_spacing, love_weber_slab) R)", grid_points,
+    bad("janssen::silo::measure", "fill height / (min(section_spacing, love_weber_slab) R)", grid_points,
         "<= 1e6 sections (a particle far above the pile, or a spacing too small)");
   m.gamma = m.total_weight / (width * fill_height);
   m.packing_fraction = double(n) * s.particle_area / (width * fill_height);
@@ -251,7 +243,7 @@ Measurement measure(const PileSnapshot& s, const MeasureOptions& options) {
 
 DimensionlessProfiles dimensionless(const Measurement& m) {
   if (!(m.half_width > 0 && m.gamma > 0 && std::isfinite(m.gamma)))
-    bad("janssen::md::dimensionless", "argument m.gamma", m.gamma, "a measurement with R > 0 and gamma > 0");
+    bad("janssen::silo::dimensionless", "argument m.gamma", m.gamma, "a measurement with R > 0 and gamma > 0");
   DimensionlessProfiles d;
   d.half_width = m.half_width;
   d.gamma = m.gamma;
@@ -264,4 +256,4 @@ DimensionlessProfiles dimensionless(const Measurement& m) {
   return d;
 }
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

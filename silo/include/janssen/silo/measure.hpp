@@ -31,7 +31,7 @@
 
 #include "janssen/md/system.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 enum class Boundary { left_wall = 0, right_wall = 1, floor = 2 };
 
@@ -67,7 +67,7 @@ struct PileSnapshot {
 // The snapshot of a System built on silo_walls(R): active contacts of the last force evaluation,
 // particle tops from the ellipse support function. Throws std::invalid_argument if the walls are
 // not the silo layout (floor id 0, left id 1, right id 2).
-PileSnapshot make_snapshot(const System& system);
+PileSnapshot make_snapshot(const md::System& system);
 
 struct MeasureOptions {
   double section_spacing = 0.05;    // depth grid step of the cross-sections, in units of R (> 0)
@@ -123,7 +123,7 @@ Measurement measure(const PileSnapshot& snapshot, const MeasureOptions& options 
 // sigma_v(y) of the cut definition above, at one height.
 double cut_vertical_stress(const PileSnapshot& snapshot, double y);
 
-// The dimensionless form of the estimation (issue 5): x = depth / R, forces / (R^2 gamma),
+// The dimensionless form of the estimation (docs/theory.md): x = depth / R, forces / (R^2 gamma),
 // S = sigma_v / (R gamma).
 struct DimensionlessWallContact {
   double x = 0;
@@ -140,4 +140,4 @@ struct DimensionlessProfiles {
 };
 DimensionlessProfiles dimensionless(const Measurement& m);
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 
-namespace janssen::md::h5 {
+#include <unistd.h>
+
+namespace janssen::silo::h5 {
 
 Handle& Handle::operator=(Handle&& o) noexcept {
   if (this != &o) {
@@ -98,8 +102,8 @@ File File::create(const std::string& path) {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::Kind::plist);
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::plist);
   if (H5Pset_userblock(fcpl.id(), kSealBytes) < 0) throw std::runtime_error("HDF5: cannot set the user block size");
-  // Built in memory (core driver, no backing store) and written by close() with checked writes: HDF5
-  // 1.10.8 left a file whose flush failed (disk full) half-closed, and crashed closing it at exit.
+  // Built in memory (core driver, no backing store) and written by close() with checked writes (a
+  // failed HDF5 flush must not leave a half-closed file: docs/reliability.md).
   if (H5Pset_fapl_core(fapl.id(), 1 << 16, 0) < 0) throw std::runtime_error("HDF5: cannot select the core driver");
   // Latest format is not needed; keep files readable by HDF5 1.8 tools.
   hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
@@ -281,6 +285,14 @@ void File::attr(const std::string& object, const std::string& name, const std::s
   write_attr_raw(object, name, t.id(), t.id(), &p);
 }
 
+void File::attr_fixed_string(const std::string& object, const std::string& name, const std::string& value) {
+  Quiet q;
+  Handle t(H5Tcopy(H5T_C_S1), Handle::Kind::datatype);
+  if (value.empty() || !t.valid() || H5Tset_size(t.id(), value.size()) < 0)
+    fail("building the string type of attribute " + object + "@" + name);
+  write_attr_raw(object, name, t.id(), t.id(), value.c_str());
+}
+
 namespace {
 template <class F>
 void with_attr(const File& f, hid_t file_id, const std::string& object, const std::string& name, F&& body) {
@@ -328,4 +340,19 @@ bool File::has_attr(const std::string& object, const std::string& name) const {
   return r;
 }
 
-}  // namespace janssen::md::h5
+void write_atomically(const std::string& path, const std::function<void(File&)>& body) {
+  namespace fs = std::filesystem;
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::error_code ec;
+  try {
+    File f = File::create(tmp);
+    body(f);
+    f.close();
+    fs::rename(tmp, path);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace janssen::silo::h5

@@ -5,9 +5,10 @@
 #include <filesystem>
 #include <random>
 
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 
 using namespace janssen::md;
+using namespace janssen::silo;
 namespace fs = std::filesystem;
 
 namespace {

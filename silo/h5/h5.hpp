@@ -1,14 +1,16 @@
 #pragma once
-// Thin RAII layer over the HDF5 C API for the state and profile files (private to janssen::md).
+// Thin RAII layer over the HDF5 C API for janssen's HDF5 files (internal: janssen::silo and the
+// command line).
 // Every failure throws std::runtime_error naming the file and the object; the HDF5 error stack is
 // silenced while these helpers run (the library never prints).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <hdf5.h>
 
-namespace janssen::md::h5 {
+namespace janssen::silo::h5 {
 
 // Owns one hid_t and closes it with the matching H5*close.
 class Handle {
@@ -49,9 +51,9 @@ class Quiet {
 
 // Seal: files made by File::create keep their first kSealBytes as an HDF5 user block (HDF5 skips it);
 // close() writes there "janssen-h5-seal v1\nsize N\nfnv1a64 H\n" (N = file size, H = 64-bit FNV-1a
-// of every byte after the block). open_read checks the seal before HDF5 parses anything: the HDF5
-// 1.10 parser can crash on corrupted metadata (found by fuzz/fuzz_state_h5), so a truncated or
-// corrupted file must be refused first. A file without a seal is refused too.
+// of every byte after the block). open_read checks the seal before HDF5 parses anything (the HDF5
+// parser can crash on corrupted metadata: docs/reliability.md), so a truncated or corrupted file
+// is refused first. A file without a seal is refused too.
 constexpr std::size_t kSealBytes = 512;
 
 class File {
@@ -84,6 +86,8 @@ class File {
   void attr(const std::string& object, const std::string& name, double value);
   void attr(const std::string& object, const std::string& name, std::int64_t value);
   void attr(const std::string& object, const std::string& name, const std::string& value);
+  // A fixed-length ASCII string (H5T_C_S1 of value.size() bytes, null-terminated); value not empty.
+  void attr_fixed_string(const std::string& object, const std::string& name, const std::string& value);
   double attr_double(const std::string& object, const std::string& name) const;
   std::int64_t attr_int(const std::string& object, const std::string& name) const;
   std::string attr_string(const std::string& object, const std::string& name) const;
@@ -104,4 +108,9 @@ class File {
   bool created_ = false;
 };
 
-}  // namespace janssen::md::h5
+// Writes `path` through File::create on a temporary beside it (path + ".tmp." + pid), renamed onto
+// `path` only after body and close() succeed; on any failure the temporary is removed, an existing
+// `path` is left as it was, and the exception propagates.
+void write_atomically(const std::string& path, const std::function<void(File&)>& body);
+
+}  // namespace janssen::silo::h5

@@ -12,11 +12,11 @@
 #include <string>
 
 #include "janssen/md/material.hpp"
-#include "janssen/md/measure.hpp"
-#include "janssen/md/silo_fill.hpp"
+#include "janssen/silo/measure.hpp"
+#include "janssen/silo/silo_fill.hpp"
 #include "janssen/md/system.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 struct Provenance {
   std::string program_version;   // e.g. "janssen 0.1.0"
@@ -28,10 +28,10 @@ struct Provenance {
 };
 
 struct FillingRecord {
-  State state;
+  md::State state;
   FillProgress progress;
   SiloFillOptions fill;          // as used (also recoverable from scene_text by the CLI)
-  Material material;
+  md::Material material;
   std::string scene_text;
   Provenance provenance;
 };
@@ -43,8 +43,7 @@ FillingRecord read_filling(const std::string& path);
 // The values of a record read from `path` (read_filling reads any values faithfully): valid fill and
 // material parameters, finite particle arrays and contact records, a, b, mass, inertia those of the
 // fill parameters and material. Throws std::runtime_error naming `path` and the first bad entry.
-// `janssen measure` and `janssen fill --resume` call it before building a System (a NaN position
-// reached the neighbour grid's float-to-int conversion: found by fuzz/fuzz_state_h5).
+// `janssen measure` and `janssen fill --resume` call it before building a System (docs/reliability.md).
 void validate_filling(const FillingRecord& record, const std::string& path);
 
 struct ProfilesRecord {
@@ -58,10 +57,10 @@ struct ProfilesRecord {
 // A System at the stored state of a complete filling, to evaluate its contact forces: the record's
 // silo walls and material, `engine` with the relaxation time step. No step is meant to be taken, so
 // the time-step check is skipped.
-System system_at_state(const FillingRecord& record, Options engine);
+md::System system_at_state(const FillingRecord& record, md::Options engine);
 
 void write_profiles(const std::string& path, const ProfilesRecord& record);
 // Reads the scalars, the dimensional and the dimensionless tables back.
 ProfilesRecord read_profiles(const std::string& path);
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

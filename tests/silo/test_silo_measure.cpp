@@ -5,9 +5,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "janssen/md/measure.hpp"
+#include "janssen/silo/measure.hpp"
 
 using namespace janssen::md;
+using namespace janssen::silo;
 
 namespace {
 

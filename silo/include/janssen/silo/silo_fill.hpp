@@ -17,7 +17,7 @@
 #include "janssen/md/random_streams.hpp"
 #include "janssen/md/system.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 // When the next particle is released (all energies translational + rotational).
 enum class DropTrigger : std::uint8_t {
@@ -37,7 +37,7 @@ struct SiloFillOptions {
 
   // Release: centre at x = 0 (plus a uniform jitter in [-release_jitter, release_jitter] a), height
   // y = (highest particle point, or the floor y = 0 when empty) + release_gap * a.
-  double release_gap = 2.0;        // in units of a (> 1: clear of the pile); LAMMPS peer: 2 (centre 3 r above the top centre)
+  double release_gap = 2.0;        // in units of a (> 1: clear of the pile)
   double release_jitter = 0.0;     // in units of a, >= 0
   double release_speed = 0.05;     // velocity components uniform in [-v, v] [m/s], >= 0
   double release_spin = 5.0;       // spin uniform in [-w, w] [rad/s], >= 0
@@ -45,7 +45,7 @@ struct SiloFillOptions {
 
   // Trigger for the next drop, checked every check_interval seconds of simulated time.
   DropTrigger trigger = DropTrigger::mean_kinetic_energy;
-  double ke_per_particle = 1e-7;   // [J] for mean_kinetic_energy (LAMMPS peer: 1e-4 m g r)
+  double ke_per_particle = 1e-7;   // [J] for mean_kinetic_energy
   double ke_max = 1e-6;            // [J] for max_kinetic_energy and last_particle_at_rest
   double check_interval = 1e-3;    // [s] of simulated time between trigger checks (> 0)
   double min_drop_interval = 0.0;  // [s] no drop earlier than this after the previous one (>= 0)
@@ -68,10 +68,8 @@ struct SiloFillOptions {
   double relax_ke_max = 1e-8;           // [J]
   double relax_force_ratio = 5e-4;      // mean |F_i| / (m g), > 0
   // Quench: at every relaxation check, zero the velocity and spin of each particle whose power
-  // F_i . v_i + tau_i omega_i is negative (moving against its net force, i.e. past a turning point).
-  // Without it an ellipse pile keeps an undamped rocking mode (a particle rolling in its pocket: no
-  // tangential damping between particles, almost no normal-overlap change), seen here as a 0.25 s
-  // KE cycle of ~1e-5 J that never decays. The paper's own restart also set velocities to zero.
+  // F_i . v_i + tau_i omega_i is negative (moving against its net force, i.e. past a turning point):
+  // it removes the undamped rocking mode of an ellipse pile (docs/md.md, "Known behaviour").
   bool relax_quench = true;
   std::uint64_t relax_quiet_checks = 10;  // consecutive checks, >= 1
   double relax_min_time = 0.01;         // [s]
@@ -127,9 +125,9 @@ class SiloFill {
   // Empty silo (walls silo_walls(half_width)). `engine` supplies the integrator and the readings of
   // the model; its time_step and threads are replaced by the fill's. Throws std::invalid_argument
   // from the validate() of each argument or the engine's time-step check.
-  SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine);
+  SiloFill(const SiloFillOptions& options, const md::Material& material, const md::Options& engine);
   // Resumes from a checkpoint (state and progress as returned by state() and progress()).
-  SiloFill(const SiloFillOptions& options, const Material& material, const Options& engine, const State& state,
+  SiloFill(const SiloFillOptions& options, const md::Material& material, const md::Options& engine, const md::State& state,
            const FillProgress& progress);
   ~SiloFill();
   SiloFill(SiloFill&&) noexcept;
@@ -140,8 +138,8 @@ class SiloFill {
   bool run(const std::function<bool(const FillProgress&)>& on_check = {});
 
   const FillProgress& progress() const;
-  const System& system() const;
-  State state() const;
+  const md::System& system() const;
+  md::State state() const;
   const SiloFillOptions& options() const;
   // Semi-axes (a, b) of the particles [m].
   double a() const;
@@ -155,4 +153,4 @@ class SiloFill {
 // Highest point of an ellipse (a, b) at angle theta above its centre: sqrt(a^2 sin^2 + b^2 cos^2).
 double ellipse_half_height(double a, double b, double angle);
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

@@ -1,0 +1,22 @@
+#pragma once
+// Input checks of janssen::silo (private).
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace janssen::silo::detail {
+
+// 17 significant digits.
+inline std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Throws std::invalid_argument "<function>: <what> = <value> is invalid: expected <constraint>".
+[[noreturn]] inline void bad(const char* function, const std::string& what, double value, const char* constraint) {
+  throw std::invalid_argument(std::string(function) + ": " + what + " = " + num(value) + " is invalid: expected " +
+                              constraint);
+}
+
+}  // namespace janssen::silo::detail
