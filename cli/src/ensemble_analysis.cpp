@@ -12,7 +12,7 @@
 #include "cli_common.hpp"
 #include "ensemble.hpp"
 #include "estimate_csv.hpp"
-#include "janssen/md/state_io.hpp"
+#include "janssen/silo/state_io.hpp"
 
 namespace janssen::cli {
 
@@ -40,7 +40,7 @@ struct Realization {
   int index = 0;
   std::uint64_t seed = 0;
   nlohmann::json estimates;
-  md::Measurement measurement;
+  silo::Measurement measurement;
   bool relaxed = false;
 };
 
@@ -76,8 +76,8 @@ void read_realizations(const fs::path& out, const Scene& base, int count, std::v
     EstimationInput in = read_profiles_input(dir / "profiles.h5");
     m.wall = std::move(in.wall);
     m.sections = std::move(in.sections);
-    r.measurement = md::read_profiles((dir / "profiles.h5").string()).measurement;
-    r.relaxed = md::read_filling((dir / "filling.h5").string()).progress.relaxed;
+    r.measurement = silo::read_profiles((dir / "profiles.h5").string()).measurement;
+    r.relaxed = silo::read_filling((dir / "filling.h5").string()).progress.relaxed;
     if (m.sections.x.empty()) throw std::runtime_error((dir / "section.csv").string() + ": no cross-sections");
     reals.push_back(std::move(r));
     members.push_back(std::move(m));

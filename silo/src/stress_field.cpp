@@ -1,4 +1,4 @@
-#include "janssen/md/stress_field.hpp"
+#include "janssen/silo/stress_field.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,17 +7,14 @@
 
 #include "check.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 namespace {
 
 constexpr double pi = 3.141592653589793238462643383279502884;
 const double lucy_support_ratio = std::sqrt(56.0 / 5.0);  // c / w for the Lucy kernel of sd w
 
-[[noreturn]] void bad(const char* function, const std::string& what, double value, const char* constraint) {
-  throw std::invalid_argument(std::string(function) + ": " + what + " = " + detail::format_number(value) +
-                              " is invalid: expected " + constraint);
-}
+using detail::bad;
 
 // Antiderivative in t of the Lucy polynomial 1 - 6q^2 + 8q^3 - 3q^4, q^2 = (t^2 + v^2) / c^2.
 double lucy_primitive(double t, double v, double c) {
@@ -113,20 +110,21 @@ class Bins {
 
 void check_velocities(const PileSnapshot& s) {
   if (!s.velocity.empty() && s.velocity.size() != s.centre.size())
-    bad("janssen::md::coarse_grain", "argument snapshot.velocity.size()", double(s.velocity.size()),
+    bad("janssen::silo::coarse_grain", "argument snapshot.velocity.size()", double(s.velocity.size()),
         "0 (at rest) or the number of centres");
   for (std::size_t k = 0; k < s.velocity.size(); ++k)
     if (!s.velocity[k].allFinite())
-      bad("janssen::md::coarse_grain", "argument snapshot.velocity[" + std::to_string(k) + "].x", s.velocity[k].x(),
+      bad("janssen::silo::coarse_grain", "argument snapshot.velocity[" + std::to_string(k) + "].x", s.velocity[k].x(),
           "finite values");
 }
 
 }  // namespace
 
 void CgOptions::validate() const {
-  detail::require_field("CgOptions", std::isfinite(width) && width > 0, "width", width, "a finite value > 0 [m]");
-  detail::require_field("CgOptions", kernel == CgKernel::gaussian || kernel == CgKernel::lucy, "kernel",
-                        double(int(kernel)), "gaussian (0) or lucy (1)");
+  const char* fn = "janssen::silo::CgOptions";
+  if (!(std::isfinite(width) && width > 0)) bad(fn, "field width", width, "a finite value > 0 [m]");
+  if (!(kernel == CgKernel::gaussian || kernel == CgKernel::lucy))
+    bad(fn, "field kernel", double(int(kernel)), "gaussian (0) or lucy (1)");
 }
 
 double kernel_support(const CgOptions& o) { return o.kernel == CgKernel::gaussian ? 3 * o.width : lucy_support_ratio * o.width; }
@@ -154,13 +152,13 @@ double kernel_marginal(const CgOptions& o, double v) {
 
 std::vector<CgSample> coarse_grain(const PileSnapshot& s, const CgOptions& o, const std::vector<Eigen::Vector2d>& points) {
   o.validate();
-  validate_snapshot(s, "janssen::md::coarse_grain");
+  validate_snapshot(s, "janssen::silo::coarse_grain");
   check_velocities(s);
   for (std::size_t k = 0; k < points.size(); ++k) {
     const auto& p = points[k];
-    if (!p.allFinite()) bad("janssen::md::coarse_grain", "argument points[" + std::to_string(k) + "].x", p.x(), "finite coordinates");
+    if (!p.allFinite()) bad("janssen::silo::coarse_grain", "argument points[" + std::to_string(k) + "].x", p.x(), "finite coordinates");
     if (o.reflect && !(p.x() >= s.x_left && p.x() <= s.x_right && p.y() >= s.floor_y))
-      bad("janssen::md::coarse_grain", "argument points[" + std::to_string(k) + "].x", p.x(),
+      bad("janssen::silo::coarse_grain", "argument points[" + std::to_string(k) + "].x", p.x(),
           "a point inside the walls and above the floor (reflect = true)");
   }
   const double R = kernel_support(o);
@@ -208,11 +206,11 @@ std::vector<CgSample> coarse_grain(const PileSnapshot& s, const CgOptions& o, co
 
 CgGrid coarse_grain_grid(const PileSnapshot& s, const CgOptions& o, double x0, double dx, std::size_t nx, double y0,
                          double dy, std::size_t ny) {
-  if (!(std::isfinite(x0) && std::isfinite(y0))) bad("janssen::md::coarse_grain_grid", "argument x0", x0, "finite x0 and y0");
-  if (!(std::isfinite(dx) && dx > 0)) bad("janssen::md::coarse_grain_grid", "argument dx", dx, "a finite value > 0 [m]");
-  if (!(std::isfinite(dy) && dy > 0)) bad("janssen::md::coarse_grain_grid", "argument dy", dy, "a finite value > 0 [m]");
+  if (!(std::isfinite(x0) && std::isfinite(y0))) bad("janssen::silo::coarse_grain_grid", "argument x0", x0, "finite x0 and y0");
+  if (!(std::isfinite(dx) && dx > 0)) bad("janssen::silo::coarse_grain_grid", "argument dx", dx, "a finite value > 0 [m]");
+  if (!(std::isfinite(dy) && dy > 0)) bad("janssen::silo::coarse_grain_grid", "argument dy", dy, "a finite value > 0 [m]");
   if (!(nx >= 1 && ny >= 1 && double(nx) * double(ny) <= 1e8))
-    bad("janssen::md::coarse_grain_grid", "argument nx * ny", double(nx) * double(ny), "between 1 and 1e8 nodes");
+    bad("janssen::silo::coarse_grain_grid", "argument nx * ny", double(nx) * double(ny), "between 1 and 1e8 nodes");
   CgGrid g;
   g.x0 = x0, g.dx = dx, g.nx = nx, g.y0 = y0, g.dy = dy, g.ny = ny;
   std::vector<Eigen::Vector2d> pts;
@@ -232,7 +230,7 @@ CgGrid coarse_grain_grid(const PileSnapshot& s, const CgOptions& o, double x0, d
 }
 
 StressFieldProfile silo_stress_field(const PileSnapshot& s, double H, double gamma, const CgOptions& o, double G) {
-  const char* fn = "janssen::md::silo_stress_field";
+  const char* fn = "janssen::silo::silo_stress_field";
   if (!(std::isfinite(G) && G > 0)) bad(fn, "argument grid_spacing", G, "a finite value > 0 (units of R)");
   if (!(std::isfinite(gamma) && gamma > 0)) bad(fn, "argument gamma", gamma, "a finite value > 0 [N/m^2]");
   if (!(std::isfinite(H) && H > s.floor_y)) bad(fn, "argument top_height", H, "a finite height above the floor [m]");
@@ -262,4 +260,4 @@ PrincipalStresses principal_stresses(const Eigen::Matrix2d& s) {
   return p;
 }
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

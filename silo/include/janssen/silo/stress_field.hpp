@@ -35,9 +35,9 @@
 
 #include <Eigen/Core>
 
-#include "janssen/md/measure.hpp"
+#include "janssen/silo/measure.hpp"
 
-namespace janssen::md {
+namespace janssen::silo {
 
 enum class CgKernel { gaussian = 0, lucy = 1 };
 
@@ -107,4 +107,4 @@ struct PrincipalStresses {
 };
 PrincipalStresses principal_stresses(const Eigen::Matrix2d& s);
 
-}  // namespace janssen::md
+}  // namespace janssen::silo

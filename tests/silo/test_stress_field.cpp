@@ -1,4 +1,4 @@
-// Coarse-grained fields (janssen/md/stress_field.hpp): kernels, exact line integrals, a uniformly
+// Coarse-grained fields (janssen/silo/stress_field.hpp): kernels, exact line integrals, a uniformly
 // stressed lattice, the momentum balance and the width integral in a settled pile, convergence.
 #include <catch2/catch.hpp>
 
@@ -6,11 +6,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "janssen/md/measure.hpp"
-#include "janssen/md/stress_field.hpp"
+#include "janssen/silo/measure.hpp"
+#include "janssen/silo/stress_field.hpp"
 #include "md_test_piles.hpp"
 
-using namespace janssen::md;
+using namespace janssen::silo;
+using janssen::md::ShapeKind;
+using janssen::md::System;
 
 namespace {
 
