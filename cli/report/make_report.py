@@ -266,6 +266,99 @@ def make_figures(d, est, fill):
     return figs
 
 
+def read_stress_field(d):
+    """stress_field.csv as a regular grid: (Xs, xs, {name: 2D list [row x][column X] or None})."""
+    rows = read_csv(os.path.join(d, "stress_field.csv"))
+    Xs = sorted({float(r["X"]) for r in rows})
+    xs = sorted({float(r["x"]) for r in rows})
+    ix = {v: i for i, v in enumerate(Xs)}
+    iy = {v: i for i, v in enumerate(xs)}
+    grid = {k: [[None] * len(Xs) for _ in xs] for k in ("sxx", "syy", "sxy", "K")}
+    for r in rows:
+        for k in grid:
+            grid[k][iy[float(r["x"])]][ix[float(r["X"])]] = float(r[k])
+    return Xs, xs, grid
+
+
+def stress_field_figures(d, height):
+    """sigma_yy map, K map and the principal directions over the force network, from stress_field.csv
+    (written when the scene says [measure] stress_field = true); returns a list of (file, caption)."""
+    if not os.path.exists(os.path.join(d, "stress_field.csv")):
+        return []
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    import numpy as np
+
+    Xs, xs, g = read_stress_field(d)
+    if len(Xs) < 2 or len(xs) < 2:
+        return []
+    top = height  # the field's depth x is below the top surface H; plot height = H/R - x
+    with open(os.path.join(d, "filling.json")) as f:
+        H = json.load(f).get("fill_height_over_R", top)
+    X = np.array(Xs)
+    Y = H - np.array(xs)
+    out = []
+    for key, name, title, cmap in (("syy", "fig_field_syy.png", "sigma_yy / (R gamma)", "viridis"),
+                                   ("K", "fig_field_K.png", "K = sigma_xx / sigma_yy", "coolwarm")):
+        Z = np.array([[np.nan if v is None else v for v in row] for row in g[key]])
+        fig, ax = plt.subplots(figsize=(4, max(4, 4 * height / 2.2)))
+        if key == "K":
+            finite = Z[np.isfinite(Z)]
+            lo, hi = (np.percentile(finite, 2), np.percentile(finite, 98)) if finite.size else (0, 1)
+            m = ax.pcolormesh(X, Y, Z, shading="nearest", cmap=cmap, vmin=lo, vmax=hi)
+        else:
+            m = ax.pcolormesh(X, Y, Z, shading="nearest", cmap=cmap)
+        fig.colorbar(m, ax=ax, label=title)
+        ax.set_xlim(-1.1, 1.1)
+        ax.set_ylim(-0.1, height)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x / R")
+        ax.set_ylabel("height / R")
+        ax.set_title("Coarse-grained " + title)
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, name), dpi=130)
+        plt.close(fig)
+        out.append((name, f"Coarse-grained {title} on the field grid (stress_field.csv; nodes with sigma_yy > 0)."))
+
+    # Principal directions: a bar along the major principal stress at every few nodes, over the force network.
+    fig, ax = plt.subplots(figsize=(4, max(4, 4 * height / 2.2)))
+    forces = read_csv(os.path.join(d, "forces.csv"))
+    if forces:
+        fmax = max(float(r["force"]) for r in forces) or 1.0
+        ax.add_collection(LineCollection([((float(r["x1"]), float(r["y1"])), (float(r["x2"]), float(r["y2"]))) for r in forces],
+                                         linewidths=[2.0 * float(r["force"]) / fmax for r in forces], colors="0.6"))
+    step = max(1, int(round(0.2 / max(1e-9, X[1] - X[0]))))
+    segs, colors = [], []
+    for i in range(0, len(xs), step):
+        for j in range(0, len(Xs), step):
+            sxx, syy, sxy = g["sxx"][i][j], g["syy"][i][j], g["sxy"][i][j]
+            if sxx is None:
+                continue
+            ang = 0.5 * math.atan2(2 * sxy, sxx - syy)
+            ratio = (0.5 * (sxx + syy) - math.hypot(0.5 * (sxx - syy), sxy)) / max(1e-300, 0.5 * (sxx + syy) + math.hypot(0.5 * (sxx - syy), sxy))
+            L = 0.08
+            cx, cy = Xs[j], H - xs[i]
+            segs.append(((cx - L * math.cos(ang), cy - L * math.sin(ang)), (cx + L * math.cos(ang), cy + L * math.sin(ang))))
+            colors.append(ratio)
+    if segs:
+        lc = LineCollection(segs, array=np.array(colors), cmap="plasma", linewidths=1.5)
+        ax.add_collection(lc)
+        fig.colorbar(lc, ax=ax, label="minor / major principal stress")
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_ylim(-0.1, height)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / R")
+    ax.set_ylabel("height / R")
+    ax.set_title("Major principal stress directions")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig_field_principal.png"), dpi=130)
+    plt.close(fig)
+    out.append(("fig_field_principal.png", "Direction of the major principal stress (bars, coloured by minor/major) over the force network (grey)."))
+    return out
+
+
 def main():
     if len(sys.argv) != 2:
         sys.stderr.write(__doc__)
@@ -352,6 +445,8 @@ def main():
     r.heading("Figures")
     try:
         figs = make_figures(d, est, fill)
+        parts = read_csv(os.path.join(d, "particles.csv"))
+        figs += stress_field_figures(d, max(column(parts, "y")) + 1 if parts else 1)
         for name, caption in figs:
             r.figure(name, caption)
     except ImportError as exc:

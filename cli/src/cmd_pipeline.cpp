@@ -264,9 +264,10 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
     run_child(argv);
   });
 
-  stages.run("measure", Fingerprint().add(version).add_file(filling).hex(),
-             {profiles, dir / "wall.csv", dir / "section.csv", dir / "particles.csv", dir / "forces.csv",
-              dir / "filling.json"},
+  std::vector<fs::path> measured = {profiles, dir / "wall.csv", dir / "section.csv", dir / "particles.csv",
+                                    dir / "forces.csv", dir / "filling.json"};
+  if (scene.measure_stress_field) measured.push_back(dir / "stress_field.csv");  // [measure] stress_field = true
+  stages.run("measure", Fingerprint().add(version).add_file(filling).hex(), measured,
              [&] {
                run_child({exe, "measure", filling.string(), "--out", profiles.string(), "--csv-dir", dir.string(),
                           "--force"});
@@ -286,8 +287,13 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
              {dir / "predictions.csv"}, [&] { write_predictions(dir); });
 
   stages.run("report",
-             Fingerprint().add(version).add_file(estimates).add_file(dir / "filling.json")
-                 .add_file(dir / "predictions.csv").add_file(dir / "curves.csv").add_file(report_script()).hex(),
+             [&] {
+               Fingerprint fp;
+               fp.add(version).add_file(estimates).add_file(dir / "filling.json").add_file(dir / "predictions.csv")
+                   .add_file(dir / "curves.csv").add_file(report_script());
+               if (scene.measure_stress_field) fp.add_file(dir / "stress_field.csv");
+               return fp.hex();
+             }(),
              {dir / "report.md", dir / "report.html"},
              [&] { run_child({"/usr/bin/python3", report_script().string(), dir.string()}); });
   std::cout << "[" << scene.name << "] report: " << (dir / "report.md").string() << "\n";

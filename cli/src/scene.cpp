@@ -154,6 +154,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   {
     TableReader t(sub("silo"), "silo.", source);
     f.half_width = 0.5 * t.number("width", 2 * f.half_width, 0, inf, true, "a width 2R > 0 [m]");
+    s.heap = t.choice<bool>("kind", false, {{"silo", false}, {"heap", true}});
     t.finish();
   }
   {
@@ -183,6 +184,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     f.release_speed = t.number("speed", f.release_speed, 0, inf, false, "a value >= 0 [m/s]");
     f.release_spin = t.number("spin", f.release_spin, 0, inf, false, "a value >= 0 [rad/s]");
     f.random_orientation = t.boolean("random_orientation", f.random_orientation);
+    f.release_mode = t.choice<md::ReleaseMode>("mode", f.release_mode,
+                                               {{"point", md::ReleaseMode::point}, {"rain", md::ReleaseMode::rain}});
+    f.release_span = t.number("span", f.release_span, 0, inf, false, "a span >= 0 [m]");
     t.finish();
   }
   {
@@ -256,6 +260,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         t.number("section_spacing", s.measure.section_spacing, 0, inf, true, "a step > 0 (units of R)");
     s.measure.love_weber_slab =
         t.number("love_weber_slab", s.measure.love_weber_slab, 0, inf, true, "a height > 0 (units of R)");
+    s.measure_stress_field = t.boolean("stress_field", s.measure_stress_field);
+    s.cg_kernel = t.choice<md::CgKernel>("cg_kernel", s.cg_kernel,
+                                         {{"gaussian", md::CgKernel::gaussian}, {"lucy", md::CgKernel::lucy}});
+    s.cg_width = t.number("cg_width", s.cg_width, 0, 1000, true, "a width in (0, 1000] (particle sizes)");
+    s.grid_spacing = t.number("grid_spacing", s.grid_spacing, 0, inf, true, "a step > 0 (units of R)");
     t.finish();
   }
   {

@@ -11,6 +11,7 @@
 #include "janssen/md/measure.hpp"
 #include "janssen/md/options.hpp"
 #include "janssen/md/silo_fill.hpp"
+#include "janssen/md/stress_field.hpp"
 
 namespace janssen::cli {
 
@@ -24,6 +25,11 @@ struct Scene {
   md::MeasureOptions measure;
   bool measure_wall_contacts = true;  // [measure] wall_contacts
   bool measure_sections = true;       // [measure] sections
+  bool heap = false;                  // [silo] kind = "heap": an open heap on the floor (walls far away)
+  bool measure_stress_field = false;  // [measure] stress_field: coarse-grained fields (docs/fields.md)
+  md::CgKernel cg_kernel = md::CgKernel::gaussian;  // [measure] cg_kernel
+  double cg_width = 1.0;              // [measure] cg_width: kernel sd w in particle sizes d = 2 sqrt(a b)
+  double grid_spacing = 0.05;         // [measure] grid_spacing: field grid step, units of R (a heap: of L)
   double checkpoint_every = 0;        // [output] checkpoint_every: wall seconds between checkpoints, 0 = off
 };
 

@@ -33,6 +33,9 @@ void SiloFillOptions::validate() const {
   require(particles >= 1, "particles", double(particles), "at least 1");
   require(std::isfinite(release_gap) && release_gap > 1, "release_gap", release_gap, "a finite value > 1");
   require(nonneg(release_jitter), "release_jitter", release_jitter, "a finite value >= 0");
+  require(release_mode == ReleaseMode::point || release_mode == ReleaseMode::rain, "release_mode",
+          double(int(release_mode)), "point (0) or rain (1)");
+  require(nonneg(release_span), "release_span", release_span, "a finite value >= 0 [m]");
   require(nonneg(release_speed), "release_speed", release_speed, "a finite value >= 0 [m/s]");
   require(nonneg(release_spin), "release_spin", release_spin, "a finite value >= 0 [rad/s]");
   require(pos(ke_per_particle), "ke_per_particle", ke_per_particle, "a finite value > 0 [J]");
@@ -60,6 +63,9 @@ void SiloFillOptions::validate() const {
   const double a = std::sqrt(ab_product * aspect);
   require(2 * half_width > 2 * a * (1 + release_jitter), "half_width", half_width,
           "a silo wider than the particle's major axis 2a (1 + release_jitter)");
+  if (release_mode == ReleaseMode::rain)
+    require(release_span + 2 * a * (1 + release_jitter) < 2 * half_width, "release_span", release_span,
+            "a rain span that leaves 2a (1 + release_jitter) of room between the walls [m]");
 }
 
 double ellipse_half_height(double a, double b, double angle) {
@@ -183,6 +189,7 @@ struct SiloFill::Impl {
     spec.a = a;
     spec.b = b;
     spec.x = opt.release_jitter * a * (2 * unit(r1[0]) - 1);
+    if (opt.release_mode == ReleaseMode::rain) spec.x += opt.release_span * (unit(r1[1]) - 0.5);
     spec.y = top + opt.release_gap * a;
     spec.vx = opt.release_speed * (2 * unit(r0[0]) - 1);
     spec.vy = opt.release_speed * (2 * unit(r0[1]) - 1);

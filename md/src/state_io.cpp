@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "h5.hpp"
+#include "stress_field_io.hpp"
 #include "janssen/md/particles.hpp"
 
 namespace janssen::md {
@@ -240,6 +241,8 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.attr("/parameters/fill", "sleep_depth", r.fill.sleep_depth);
     f.attr("/parameters/fill", "sleep_ke", r.fill.sleep_ke);
     f.attr("/parameters/fill", "sleep_force_ratio", r.fill.sleep_force_ratio);
+    f.attr("/parameters/fill", "release_mode", std::string(r.fill.release_mode == ReleaseMode::rain ? "rain" : "point"));
+    f.attr("/parameters/fill", "release_span", r.fill.release_span);
     f.create_group("/parameters/material");
     for (const auto& m : material_fields) f.attr("/parameters/material", m.name, r.material.*(m.member));
 
@@ -341,6 +344,14 @@ FillingRecord read_filling(const std::string& path) {
     r.fill.sleep_depth = f.attr_double("/parameters/fill", "sleep_depth");
     r.fill.sleep_ke = f.attr_double("/parameters/fill", "sleep_ke");
     r.fill.sleep_force_ratio = f.attr_double("/parameters/fill", "sleep_force_ratio");
+  }
+  // Release mode keys were added later: files without them used the point release.
+  if (f.has_attr("/parameters/fill", "release_mode")) {
+    const std::string mode = f.attr_string("/parameters/fill", "release_mode");
+    if (mode != "point" && mode != "rain")
+      throw std::runtime_error(path + ": /parameters/fill@release_mode = \"" + mode + "\" is not point or rain");
+    r.fill.release_mode = mode == "rain" ? ReleaseMode::rain : ReleaseMode::point;
+    r.fill.release_span = f.attr_double("/parameters/fill", "release_span");
   }
   for (const auto& m : material_fields) r.material.*(m.member) = f.attr_double("/parameters/material", m.name);
 
@@ -463,6 +474,7 @@ void write_profiles(const std::string& path, const ProfilesRecord& r) {
     f.write("/dimensionless/wall/normal", n2);
     f.write("/dimensionless/wall/shear", s2);
     for (const auto& c : dimensionless_section_fields) write_field(f, "/dimensionless/sections/", dp.sections, c);
+    if (r.stress_field) detail::write_stress_field(f, *r.stress_field);
   });
 }
 
@@ -521,6 +533,7 @@ ProfilesRecord read_profiles(const std::string& path) {
   FieldReader<DimensionlessSection> dsections{f, "/dimensionless/sections/", dp.sections, false};
   for (const auto& c : dimensionless_section_fields) dsections(c);
   if (dsections.mismatch) throw differ("/dimensionless/sections");
+  if (f.exists("/stress_field")) r.stress_field = detail::read_stress_field(f);
   return r;
 }
 

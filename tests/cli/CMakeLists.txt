@@ -30,7 +30,15 @@ endif()
 janssen_add_catch_test(test_cmd_estimate
   SOURCES test_cmd_estimate.cpp
   LIBS janssen_cli nlohmann_json::nlohmann_json LABELS estimation)
-janssen_add_catch_test(test_fill_measure SOURCES test_fill_measure.cpp LIBS janssen_cli LABELS validation)
+janssen_add_catch_test(test_fill_measure SOURCES test_fill_measure.cpp LIBS janssen_cli nlohmann_json::nlohmann_json LABELS validation)
+if(JANSSEN_LONG_TESTS)
+  # Issue 18's done-when on the quick filling: the width mean of syy matches S(x) (smoothed by the kernel, w = 0.2 R)
+  # within 5% from x = 2 to the floor layer, and K = sxx / syy in every row (docs/fields.md: raw S misses 5% at 9% of depths).
+  add_test(NAME stress_field_quick_width_integral_matches_S
+    COMMAND /bin/sh -c "rm -rf \"$2\" && mkdir -p \"$2\" && \"$0\" fill --scene quick --threads 2 --out \"$2/filling.h5\" && \"$0\" measure \"$2/filling.h5\" --out \"$2/profiles.h5\" --csv-dir \"$2\" --stress-field && /usr/bin/python3 \"$1\" \"$2\" --smooth 0.2"
+      $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_SOURCE_DIR}/check_stress_field.py ${CMAKE_CURRENT_BINARY_DIR}/stress_field_quick)
+  set_tests_properties(stress_field_quick_width_integral_matches_S PROPERTIES LABELS "long;fields" TIMEOUT 1800)
+endif()
 
 # pipeline over a scene list: each scene complete in DIR/<name>/, and a comparison table row per scene.
 add_test(NAME pipeline_scene_list_writes_a_comparison

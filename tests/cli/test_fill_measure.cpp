@@ -11,6 +11,10 @@
 #include "commands.hpp"
 #include "janssen/md/state_io.hpp"
 
+#include <nlohmann/json.hpp>
+#include <cmath>
+#include <vector>
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -72,6 +76,75 @@ TEST_CASE("fill/measure: the tiny scene fills, measures and exports the estimati
                       Catch::Contains("none.h5"));
     CHECK(!fs::exists(dir / "p2.h5"));
   }
+}
+
+namespace {
+
+std::vector<std::vector<double>> read_numeric_csv(const fs::path& p, std::string& header) {
+  std::ifstream in(p);
+  std::getline(in, header);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("fill/measure: the stress field of the tiny filling has K = sxx/syy in every row and is stored in profiles.h5", "[md][slow]") {
+  const fs::path dir = scratch("stress_field");
+  const std::string filling = (dir / "filling.h5").string(), profiles = (dir / "profiles.h5").string();
+  run("fill --scene tiny --out " + filling);
+  run("measure " + filling + " --out " + profiles + " --csv-dir " + dir.string() + " --stress-field --kernel lucy --cg-width 0.8");
+  std::string header;
+  const auto rows = read_numeric_csv(dir / "stress_field.csv", header);
+  CHECK(header == "X,x,sxx,syy,sxy,K");
+  REQUIRE(rows.size() > 100);
+  for (const auto& r : rows) {
+    REQUIRE(r.size() == 6);
+    CHECK(r[3] > 0);
+    CHECK(std::abs(r[5] - r[2] / r[3]) <= 1e-14 * std::abs(r[2] / r[3]));
+    CHECK(std::abs(r[0]) <= 1 + 1e-12);
+  }
+  const janssen::md::ProfilesRecord p = janssen::md::read_profiles(profiles);
+  REQUIRE(p.stress_field.has_value());
+  CHECK(p.stress_field->options.kernel == janssen::md::CgKernel::lucy);
+  CHECK(p.stress_field->options.width == Approx(0.8 * 2 * std::sqrt(1e-4)).epsilon(1e-15));
+  CHECK(p.stress_field->grid.samples.size() == p.stress_field->grid.nx * p.stress_field->grid.ny);
+  std::ifstream js(dir / "stress_field_stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(js);
+  CHECK(stats.at("K_mean").get<double>() > 0);
+  CHECK(stats.at("columns").size() == (p.stress_field->grid.nx + 1) / 2);
+  CHECK_THROWS_WITH(run("measure " + filling + " --out " + profiles + " --force --kernel cubic"),
+                    Catch::Contains("--kernel cubic") && Catch::Contains("gaussian or lucy"));
+}
+
+TEST_CASE("fill/measure: on the heap-quick heap the floor's normal forces sum to the weight", "[md][slow]") {
+  const fs::path dir = scratch("heap");
+  const std::string filling = (dir / "filling.h5").string(), profiles = (dir / "profiles.h5").string();
+  run("fill --scene heap-quick --out " + filling);
+  run("measure " + filling + " --out " + profiles + " --csv-dir " + dir.string());
+  std::string header;
+  const auto rows = read_numeric_csv(dir / "floor.csv", header);
+  CHECK(header == "X,normal,shear");
+  std::ifstream js(dir / "heap.json");
+  const nlohmann::json heap = nlohmann::json::parse(js);
+  double sum = 0;
+  for (const auto& r : rows) sum += r.at(1);
+  const double W = heap.at("total_weight_N").get<double>();
+  // 1e-3: the relaxation's mean residual force is below 5e-4 m g per particle (a particle that rolled
+  // to a far wall rests there on the floor).
+  CHECK(std::abs(sum - W) < 1e-3 * W);
+  CHECK(heap.at("angle_of_repose_deg").get<double>() > 5);
+  CHECK(heap.at("angle_of_repose_deg").get<double>() < 60);
+  CHECK(fs::exists(dir / "stress_field.csv"));
+  CHECK(fs::exists(dir / "base_pressure.csv"));
 }
 
 TEST_CASE("fill/measure: an unknown scene is an error listing the built-in scenes", "[md]") {

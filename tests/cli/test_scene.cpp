@@ -34,7 +34,7 @@ TEST_CASE("scene: every built-in scene parses and matches the paper's Table 1", 
   CHECK(2 * q.fill.half_width == Approx(0.2).epsilon(1e-15));
   const Scene t = load_scene("tiny");
   CHECK(t.fill.particles < 100);
-  CHECK(builtin_scene_names().size() == 8);
+  CHECK(builtin_scene_names().size() == 12);
 }
 
 TEST_CASE("scene: an empty scene takes every default", "[md]") {

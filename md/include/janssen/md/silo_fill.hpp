@@ -27,6 +27,12 @@ enum class DropTrigger : std::uint8_t {
   last_particle_at_rest // KE of the particle released last < ke_max
 };
 
+// Where a particle is released.
+enum class ReleaseMode : std::uint8_t {
+  point = 0,  // the paper's drip: x = 0 (plus the jitter)
+  rain = 1    // x uniform in [-release_span/2, release_span/2] (plus the jitter)
+};
+
 struct SiloFillOptions {
   // Silo and particles.
   double half_width = 0.2;         // R [m] (paper Table 1: 2R = 40 cm for e = 1)
@@ -42,6 +48,8 @@ struct SiloFillOptions {
   double release_speed = 0.05;     // velocity components uniform in [-v, v] [m/s], >= 0
   double release_spin = 5.0;       // spin uniform in [-w, w] [rad/s], >= 0
   bool random_orientation = true;  // ellipses: angle uniform in [0, pi) (else 0)
+  ReleaseMode release_mode = ReleaseMode::point;
+  double release_span = 0.0;       // [m] rain: width of the release interval, >= 0, <= 2R - 2a
 
   // Trigger for the next drop, checked every check_interval seconds of simulated time.
   DropTrigger trigger = DropTrigger::mean_kinetic_energy;

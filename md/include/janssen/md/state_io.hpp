@@ -9,11 +9,13 @@
 // Errors (unreadable file, missing dataset, inconsistent lengths) throw std::runtime_error naming
 // the file and the object.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "janssen/md/material.hpp"
 #include "janssen/md/measure.hpp"
 #include "janssen/md/silo_fill.hpp"
+#include "janssen/md/stress_field.hpp"
 #include "janssen/md/system.hpp"
 
 namespace janssen::md {
@@ -53,6 +55,7 @@ struct ProfilesRecord {
   std::string scene_text;
   Provenance provenance;
   std::string source_filling;   // path of the filling.h5 measured
+  std::optional<StressFieldProfile> stress_field;  // /stress_field, when measured
 };
 
 // A System at the stored state of a complete filling, to evaluate its contact forces: the record's
