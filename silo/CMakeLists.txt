@@ -15,6 +15,8 @@ add_library(janssen_silo
   src/measure.cpp
   src/state_io.cpp
   src/stress_field.cpp
+  src/stress_field_io.cpp
+  src/heap_measure.cpp
 )
 add_library(janssen::silo ALIAS janssen_silo)
 set_target_properties(janssen_silo PROPERTIES EXPORT_NAME silo OUTPUT_NAME janssen_silo)
