@@ -10,6 +10,7 @@ add_library(janssen_estimation
   src/goodness_of_fit.cpp
   src/synthetic.cpp
   src/predictions.cpp
+  src/fit_verdict.cpp
   src/procedure.cpp
   src/ensemble.cpp
 )

@@ -303,9 +303,16 @@ def main():
                 paper["intensity"] = paper["I_K"] * paper["mu_I"] ** 2
                 paper["lambda"] = paper["kappa"] / paper["intensity"]
                 paper["alpha"] = 1 / (paper["lambda"] * paper["kappa"] * math.log1p(1 / paper["lambda"]))
+                # the paper's silo: R = 21 cm, a b = 1 cm^2, so R / sqrt(a b) = 21
+                paper["I_K_grain"] = 21 * paper["I_K"]
+                paper["intensity_grain"] = 21 * paper["intensity"]
     rows = []
-    for k in ("kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda"):
-        rows.append([k, fmt(est.get(k)), fmt(est.get(k + "_se")), fmt(paper.get(k)) if paper else "-"])
+    for k in ("kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda", "I_K_grain", "intensity_grain"):
+        value = fmt(est.get(k)) if est.get(k) is not None or k + "_undefined" not in est else "undefined: " + est[k + "_undefined"]
+        rows.append([k, value, fmt(est.get(k + "_se")), fmt(paper.get(k)) if paper else "-"])
+    jf = est.get("janssen_fit") or {}
+    if jf.get("verdict"):
+        rows.append(["Janssen fit verdict", f"{jf.get('verdict')} (p = {fmt(jf.get('p_value'))})", "-", "-"])
     r.table(["parameter", "estimate", "standard error", f"paper (e = {e})" if paper else "paper"], rows)
     if not paper:
         r.para("The paper has no Table 2/3 values for this eccentricity (it reports e = 1.21, 2.25, 3.00, 4.00).")

@@ -1,4 +1,5 @@
 // `janssen estimate`: the section-4 procedure on wall-contact and cross-section CSV files.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -19,7 +20,11 @@ struct EstimateArgs {
   std::string wall_csv, section_csv, profiles, h_grid = "0.1:1.0:0.1", plateau = "0.3,0.7", json;
   bool force = false;
   double bottom_layer = 2.0;
-  int jackknife_blocks = 20;
+  double top_layer = 1.0;
+  double x_min = -1, x_max = -1;
+  double half_width = 0, ab = 0;
+  int verdict_samples = 99;
+  int jackknife_blocks = 0;
   int bootstrap_samples = 199;
   std::uint64_t seed = 20260613;
   std::string mu_I_method = "auto";
@@ -38,6 +43,10 @@ void run_estimate(const EstimateArgs& a) {
                           : a.mu_I_method == "mle" ? FrictionRatioMethod::gamma_intensities
                                                    : FrictionRatioMethod::automatic;
   o.fit.bottom_layer = a.bottom_layer;
+  o.top_layer = a.top_layer;
+  o.x_min = a.x_min;
+  o.x_max = a.x_max;
+  o.verdict.bootstrap_samples = a.verdict_samples;
   o.weighting = a.weighting == "model-variance" ? janssen::estimation::JanssenWeighting::inverse_model_variance
                                                 : janssen::estimation::JanssenWeighting::uniform;
   o.gof.bootstrap_samples = a.bootstrap_samples;
@@ -53,6 +62,13 @@ void run_estimate(const EstimateArgs& a) {
   } else {
     in = read_profiles_input(a.profiles);
   }
+  // R and a b: the options win over the profiles file's values.
+  if (a.half_width > 0) in.half_width = a.half_width;
+  if (a.ab > 0) in.ab = a.ab;
+  if ((in.half_width > 0) != (in.ab > 0))
+    throw std::runtime_error(std::string("janssen estimate: ") + (in.half_width > 0 ? "--ab" : "--half-width") +
+                             " is missing: the width-free intensities I_K_grain = I_K R / sqrt(a b) need both R and a b");
+  if (in.half_width > 0) o.grain_scale = in.half_width / std::sqrt(in.ab);
   const auto& wall = in.wall;
   const auto& sections = in.sections;
   const auto summary = janssen::estimation::estimate(wall, sections, o);
@@ -86,7 +102,19 @@ void register_estimate(CLI::App& app) {
   cmd->add_flag("--force", args->force, "overwrite an existing JSON file");
   cmd->add_option("--bottom-layer", args->bottom_layer, "depth excluded above the deepest section in the Janssen fit")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--jackknife-blocks", args->jackknife_blocks, "depth blocks of the plateau jackknife")->capture_default_str();
+  cmd->add_option("--top-layer", args->top_layer, "depth below the first section left out of the scan and the fit (units of R)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--x-min", args->x_min, "start of the scan and the fit (units of R; replaces --top-layer)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--x-max", args->x_max, "end of the scan and the fit (units of R; replaces --bottom-layer)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--half-width", args->half_width, "R [m] for I_K_grain = I_K R / sqrt(a b) (default: from --profiles)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--ab", args->ab, "grain area a b [m^2] for I_K_grain (default: from the scene text in --profiles)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--verdict-samples", args->verdict_samples,
+                  "bootstrap profiles of the Janssen-fit verdict (0: no verdict)")->capture_default_str();
+  cmd->add_option("--jackknife-blocks", args->jackknife_blocks, "depth blocks of the jackknife (0: automatic)")->capture_default_str();
   cmd->add_option("--bootstrap-samples", args->bootstrap_samples, "parametric bootstrap samples of the goodness-of-fit p-values")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the goodness-of-fit bootstrap")->capture_default_str();

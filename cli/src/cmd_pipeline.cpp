@@ -275,10 +275,13 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
 
   // mu_I by the estimate command's automatic choice: the gamma-intensity ratio when every wall shear
   // is >= 0, else the paper's sd ratio (a DEM wall can pull the material down locally).
-  stages.run("estimate", Fingerprint().add(version).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
+  // R and a b for the width-free intensities I_K_grain = I_K R / sqrt(a b).
+  const std::string R = format_double(scene.fill.half_width), ab = format_double(scene.fill.ab_product);
+  stages.run("estimate", Fingerprint().add(version).add(R).add(ab).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
              {estimates, dir / "windows.csv", dir / "curves.csv"}, [&] {
                run_child({exe, "estimate", "--wall-csv", (dir / "wall.csv").string(), "--section-csv",
-                          (dir / "section.csv").string(), "--json", estimates.string(), "--force"});
+                          (dir / "section.csv").string(), "--half-width", R, "--ab", ab, "--json", estimates.string(),
+                          "--force"});
                export_moving_averages(dir);
              });
 

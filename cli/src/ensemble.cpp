@@ -193,10 +193,12 @@ RealizationOutcome run_one(const Scene& base, int index, const EnsembleRunOption
     });
     // A failed estimation is a result of the realization (recorded, excluded from the pooled
     // estimates, kept in the S(x) functions), not an error of the ensemble.
-    stages.run("estimate", Fingerprint().add(version).add_file(wall).add_file(section).hex(), {estimates}, [&] {
+    // R and a b (the same in every realization) for I_K_grain = I_K R / sqrt(a b).
+    const std::string R = format_double(base.fill.half_width), ab = format_double(base.fill.ab_product);
+    stages.run("estimate", Fingerprint().add(version).add(R).add(ab).add_file(wall).add_file(section).hex(), {estimates}, [&] {
       try {
-        run_child_logged({exe, "estimate", "--wall-csv", wall.string(), "--section-csv", section.string(), "--json",
-                          estimates.string(), "--force"},
+        run_child_logged({exe, "estimate", "--wall-csv", wall.string(), "--section-csv", section.string(), "--half-width",
+                          R, "--ab", ab, "--json", estimates.string(), "--force"},
                          log_file, slot);
       } catch (const std::exception& e) {
         if (g_signal != 0) throw;

@@ -34,7 +34,7 @@ void write_text(const fs::path& path, const std::function<void(std::ostream&)>& 
   write_file_atomically(path, true, body);
 }
 
-const std::vector<std::string> kParameters = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha"};
+const std::vector<std::string> kParameters = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha", "I_K_grain"};
 
 struct Realization {
   int index = 0;
@@ -67,6 +67,13 @@ void read_realizations(const fs::path& out, const Scene& base, int count, std::v
     estimation::EnsembleMember m;
     m.label = realization_label(i);
     m.estimated = r.estimates.value("termination", std::string("failure")) != "failure";
+    // A filling the Janssen model does not describe (its fit verdict) is flagged, not pooled.
+    if (r.estimates.contains("janssen_fit") && r.estimates["janssen_fit"].is_object()) {
+      const auto& jf = r.estimates["janssen_fit"];
+      const std::string verdict = jf.value("verdict", std::string());
+      if (verdict == "rejected" || verdict == "runaway")
+        m.flagged = "Janssen fit " + verdict + ": " + jf.value("reason", std::string());
+    }
     for (const std::string& p : kParameters) {
       m.value.push_back(json_or_nan(r.estimates, p));
       m.se.push_back(json_or_nan(r.estimates, p + "_se"));
@@ -90,13 +97,14 @@ double member_se(const estimation::EnsembleMember& m, std::size_t q) { return m.
 void write_realizations_csv(const fs::path& out, const std::vector<Realization>& reals,
                             const std::vector<estimation::EnsembleMember>& members) {
   write_text(out / "realizations.csv", [&](std::ostream& os) {
-    os << "realization,seed,estimated,relaxed,particles,fill_height_over_R,packing_fraction,wall_share,floor_share";
+    os << "realization,seed,estimated,flagged,relaxed,particles,fill_height_over_R,packing_fraction,wall_share,floor_share";
     for (const std::string& p : kParameters) os << ',' << p << ',' << p << "_se";
     os << '\n';
     for (std::size_t i = 0; i < reals.size(); ++i) {
       const auto& r = reals[i];
       const auto& m = r.measurement;
-      os << r.index << ',' << r.seed << ',' << (members[i].estimated ? 1 : 0) << ',' << (r.relaxed ? 1 : 0) << ','
+      os << r.index << ',' << r.seed << ',' << (members[i].estimated ? 1 : 0) << ','
+         << (members[i].flagged.empty() ? 0 : 1) << ',' << (r.relaxed ? 1 : 0) << ','
          << m.particles << ',' << num(m.top_height / m.half_width) << ',' << num(m.packing_fraction) << ','
          << num((m.wall_shear_left + m.wall_shear_right) / m.total_weight) << ',' << num(m.floor_load / m.total_weight);
       for (std::size_t q = 0; q < kParameters.size(); ++q)
@@ -177,6 +185,7 @@ void write_ensemble_json(const fs::path& out, const Scene& base, int count, cons
   j["realizations_requested"] = count;
   j["realizations_complete"] = a.members;
   j["realizations_estimated"] = a.estimated;
+  j["realizations_flagged"] = a.flagged;
   j["missing"] = missing;
   j["seed_rule"] = "seed_i = Philox4x64-10(key = {scene seed, 0x454E53454D424C45}, counter = {i, 0, 0, 0})[0] >> 1";
   j["realizations"] = nlohmann::json::array();
@@ -186,6 +195,7 @@ void write_ensemble_json(const fs::path& out, const Scene& base, int count, cons
     e["index"] = r.index;
     e["seed"] = r.seed;
     e["estimated"] = members[i].estimated;
+    if (!members[i].flagged.empty()) e["flagged"] = members[i].flagged;
     e["relaxed"] = r.relaxed;
     for (std::size_t q = 0; q < kParameters.size(); ++q) {
       e[kParameters[q]] = jnum(member_value(members[i], q));
@@ -201,7 +211,9 @@ void write_ensemble_json(const fs::path& out, const Scene& base, int count, cons
   j["depth_range"] = {jnum(a.x_lo), jnum(a.x_hi)};
   j["window_h"] = opt.h;
   j["bottom_layer"] = opt.bottom_layer;
+  j["top_layer"] = opt.top_layer;
   j["consistency"] = {{"tests", tests_json(a.tests)},
+                      {"top_layer_tests", tests_json(a.top_tests)},
                       {"false_alarm_rate", opt.alpha},
                       {"per_test_level", a.tests.empty() ? nlohmann::json(nullptr)
                                                          : nlohmann::json(opt.alpha / (2.0 * double(a.tests.size())))},
@@ -234,6 +246,10 @@ EnsembleSummary analyse_ensemble(const fs::path& out, const Scene& base, int cou
   sum.estimated = a.estimated;
   sum.pooled = a.pooled;
   sum.tests = a.tests;
+  sum.top_tests = a.top_tests;
+  sum.flagged = a.flagged;
+  for (std::size_t i = 0; i < reals.size(); ++i)
+    if (members[i].estimated && !members[i].flagged.empty()) sum.flagged_list.emplace_back(reals[i].index, members[i].flagged);
   sum.x_lo = a.x_lo;
   sum.x_hi = a.x_hi;
   sum.tested = a.tested;
@@ -260,20 +276,28 @@ void write_ensemble_markdown(const fs::path& out, const Scene& base, int count, 
       for (int i : sum.missing) os << ' ' << realization_label(i);
       os << "\n";
     }
+    if (sum.flagged > 0) {
+      os << "\n" << sum.flagged << " of " << sum.estimated
+         << " estimated fillings are flagged (the Janssen model does not describe them) and left out of the pooled "
+            "estimates, kept in the S(x) functions:\n\n";
+      for (const auto& [index, why] : sum.flagged_list) os << "- " << realization_label(index) << ": " << why << "\n";
+    }
     if (sum.estimated < sum.realizations) {
       os << "\nWithout estimates (left out of the pooled estimates, kept in the S(x) functions):\n\n";
       for (const auto& [index, message] : sum.unestimated) os << "- " << realization_label(index) << ": " << message << "\n";
     }
     os << "\n## Pooled estimates\n\nmean over the realizations, between-realization sd, SE = sd / sqrt(n), rms of the "
        << "per-realization (jackknife) SEs, and Cochran's Q with p = P(chi2(n-1) >= Q): a small p says the realizations "
-       << "differ by more than their reported SEs (Bonferroni over the 5 parameters at 5%: p < 0.01).\n\n"
+       << "differ by more than their reported SEs (Bonferroni over the 5 parameters at 5%: p < 0.01). "
+       << "I_K_grain = I_K R / sqrt(a b) is I_K per grain length (comparable between silo widths).\n\n"
        << "| parameter | n | mean | sd | SE | rms within SE | sd / rms SE | Q | p |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& p : sum.pooled)
       os << "| " << p.name << " | " << p.n << " | " << g(p.mean) << " | " << g(p.sd, 3) << " | " << g(p.se, 3) << " | "
          << g(p.rms_within_se, 3) << " | " << g(p.sd / p.rms_within_se, 3) << " | " << g(p.cochran_q, 3) << " | "
          << g(p.cochran_p, 3) << " |\n";
     os << "\n## Is the spread between fillings the model's?\n\n"
-       << "At each test depth x = 1, 2, ... above the floor's boundary layer (the deepest " << opt.bottom_layer
+       << "At each test depth x = 1, 2, ... below the top layer (the top " << opt.top_layer
+       << " R, reported separately below) and above the floor's boundary layer (the deepest " << opt.bottom_layer
        << " R, left out as in the Janssen fit), the mean and variance of S(x) over the realizations against the model's E S and Var S at "
        << "the pooled estimates: z = (mean - E S) / sqrt(Var S / n), T = (n - 1) s^2 / Var S ~ chi2(n - 1) (normal "
        << "approximation of S). Bonferroni over the " << 2 * sum.tests.size() << " tests: overall false-alarm rate "
@@ -282,6 +306,15 @@ void write_ensemble_markdown(const fs::path& out, const Scene& base, int count, 
     if (!sum.tests.empty()) {
       os << "| x | n | mean S | E S | sd S | model sd | z | p(z) | T | p(T) |\n|---|---|---|---|---|---|---|---|---|---|\n";
       for (const auto& t : sum.tests)
+        os << "| " << g(t.x, 3) << " | " << t.n << " | " << g(t.mean) << " | " << g(t.model_mean) << " | " << g(t.sd, 3)
+           << " | " << g(t.model_sd, 3) << " | " << g(t.z, 3) << " | " << g(t.z_p, 3) << " | " << g(t.chi2, 3) << " | "
+           << g(t.chi2_p, 3) << " |\n";
+      os << "\n";
+    }
+    if (!sum.top_tests.empty()) {
+      os << "Top layer (not part of the verdict):\n\n| x | n | mean S | E S | sd S | model sd | z | p(z) | T | p(T) |\n"
+            "|---|---|---|---|---|---|---|---|---|---|\n";
+      for (const auto& t : sum.top_tests)
         os << "| " << g(t.x, 3) << " | " << t.n << " | " << g(t.mean) << " | " << g(t.model_mean) << " | " << g(t.sd, 3)
            << " | " << g(t.model_sd, 3) << " | " << g(t.z, 3) << " | " << g(t.z_p, 3) << " | " << g(t.chi2, 3) << " | "
            << g(t.chi2_p, 3) << " |\n";

@@ -24,6 +24,9 @@ struct EnsembleSummary {
   std::vector<std::pair<int, std::string>> unestimated;  // complete, estimation failed: index, message
   std::vector<PooledEstimate> pooled;
   std::vector<DepthTest> tests;
+  std::vector<DepthTest> top_tests;  // in the top layer, outside the verdict
+  int flagged = 0;                   // estimated but flagged (Janssen fit rejected or runaway), not pooled
+  std::vector<std::pair<int, std::string>> flagged_list;  // index, why
   double x_lo = 0, x_hi = 0;  // common depth range of the sections
   bool tested = false;        // false: fewer than 2 realizations or no model (see note)
   bool consistent = false;    // every test p >= alpha / (2K)

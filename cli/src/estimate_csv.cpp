@@ -1,6 +1,7 @@
 #include "estimate_csv.hpp"
 
 #include "janssen/md/state_io.hpp"
+#include "scene.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -200,6 +201,8 @@ EstimationInput read_profiles_input(const std::filesystem::path& path) {
   for (const auto& w : prof.dimensionless.wall)
     in.wall.add(w.x, w.right ? janssen::estimation::Side::right : janssen::estimation::Side::left, w.normal, w.shear);
   for (const auto& s : prof.dimensionless.sections) in.sections.add(s.x, s.S);
+  in.half_width = prof.measurement.half_width;
+  if (!prof.scene_text.empty()) in.ab = parse_scene(prof.scene_text, path.string() + ":/scene", "scene").fill.ab_product;
   return in;
 }
 

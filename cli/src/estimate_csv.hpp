@@ -18,11 +18,15 @@ namespace janssen::cli {
 janssen::estimation::WallContacts read_wall_csv(const std::filesystem::path& path);
 janssen::estimation::CrossSections read_section_csv(const std::filesystem::path& path);
 
-// The same data from the dimensionless tables of a profiles.h5 (`janssen measure`, docs/hdf5.md).
-// Throws std::runtime_error naming the file and the object when it cannot be read.
+// The same data from the dimensionless tables of a profiles.h5 (`janssen measure`, docs/hdf5.md),
+// with the half-width R (/scalars) and the grain area a b (the `[particles] ab` key of the filling's
+// scene text, /scene) for the width-free intensities. Throws std::runtime_error naming the file and
+// the object when it cannot be read.
 struct EstimationInput {
   janssen::estimation::WallContacts wall;
   janssen::estimation::CrossSections sections;
+  double half_width = 0;  // R [m]; 0: unknown
+  double ab = 0;          // a b [m^2]; 0: unknown
 };
 EstimationInput read_profiles_input(const std::filesystem::path& path);
 

@@ -137,8 +137,21 @@ void write_summary_json(std::ostream& out, const Summary& s) {
   estimate(j, "mu_I", s.mu_I, s.have_plateau);
   estimate(j, "alpha", s.alpha, s.have_parameters);
   estimate(j, "kappa", s.kappa, s.have_parameters);
-  estimate(j, "intensity", s.intensity, s.have_parameters);
+  estimate(j, "intensity", s.intensity, s.have_intensity);
   estimate(j, "lambda", s.lambda, s.have_parameters);
+  estimate(j, "I_K_grain", s.I_K_grain, s.have_grain);
+  estimate(j, "intensity_grain", s.intensity_grain, s.have_grain);
+  j.key("grain_scale");
+  if (s.have_grain) j.number(s.grain_scale); else j.null();
+  if (s.runaway)
+    for (const char* name : {"alpha", "mu_m", "kappa", "lambda"}) j.key(std::string(name) + "_undefined").text(s.runaway_reason);
+  j.key("depth_range").begin_array();
+  j.number(s.x_min);
+  j.number(s.x_max);
+  j.end_array();
+  j.key("notes").begin_array();
+  for (const std::string& n : s.notes) j.text(n);
+  j.end_array();
   j.key("mu_m_deterministic");
   if (s.have_parameters) j.number(s.mu_m_deterministic); else j.null();
   j.key("covariance");
@@ -189,10 +202,11 @@ void write_summary_json(std::ostream& out, const Summary& s) {
   j.key("janssen_fit");
   if (s.have_fit) {
     j.begin_object();
-    j.key("alpha").number(s.fit.alpha);
+    j.key("alpha");
+    if (s.runaway) j.null(); else j.number(s.fit.alpha);
     j.key("alpha_se_lsq").number(s.fit.alpha_se_lsq);
     j.key("alpha_se_model");
-    if (s.have_parameters) j.number(s.alpha.se); else j.null();
+    if (s.have_parameters) j.number(s.alpha_se_model); else j.null();
     j.key("kappa_deterministic").number(s.fit.kappa_deterministic);
     j.key("x_begin").number(s.fit.x_begin);
     j.key("x_end").number(s.fit.x_end);
@@ -202,6 +216,14 @@ void write_summary_json(std::ostream& out, const Summary& s) {
     j.key("iterations").integer(s.fit.iterations);
     j.key("gsl_status").text(s.fit.gsl_status);
     j.key("stop_reason").text(s.fit.stop_reason);
+    j.key("alpha_fitted").number(s.fit.alpha);
+    j.key("statistic");
+    if (s.verdict.tested) j.number(s.verdict.statistic); else j.null();
+    j.key("p_value");
+    if (s.verdict.tested) j.number(s.verdict.p_value); else j.null();
+    j.key("bootstrap_samples").integer(s.verdict.bootstrap_samples);
+    j.key("verdict").text(s.verdict.verdict);
+    j.key("reason").text(s.verdict.reason);
     j.end_object();
   } else {
     j.null();

@@ -112,6 +112,7 @@ void EnsembleOptions::validate() const {
   check::positive(fn, "h", h);
   check::positive(fn, "grid", grid);
   check::nonnegative(fn, "bottom_layer", bottom_layer);
+  check::nonnegative(fn, "top_layer", top_layer);
   if (!(step_fraction > 0 && step_fraction <= 1)) check::fail(fn, "step_fraction", step_fraction, "a value in (0, 1]");
   if (!(alpha > 0 && alpha < 1)) check::fail(fn, "alpha", alpha, "a value in (0, 1)");
 }
@@ -137,8 +138,9 @@ std::vector<PooledEstimate> pool_members(const std::vector<EnsembleMember>& memb
   for (std::size_t q = 0; q < parameters.size(); ++q) {
     std::vector<double> v, s;
     for (const EnsembleMember& m : members) {
-      v.push_back(m.estimated ? m.value[q] : kNaN);
-      s.push_back(m.estimated ? m.se[q] : kNaN);
+      const bool use = m.estimated && m.flagged.empty();
+      v.push_back(use ? m.value[q] : kNaN);
+      s.push_back(use ? m.se[q] : kNaN);
     }
     pooled.push_back(pool_estimates(parameters[q], v, s));
   }
@@ -218,15 +220,22 @@ std::string window_functions(EnsembleAnalysis& a, const std::vector<EnsembleMemb
   return note;
 }
 
-// Test depths x = 1, 2, ... <= x_hi - bottom_layer (else the grid point nearest the middle of
-// [x_lo, max(x_lo, x_hi - bottom_layer)]).
-std::vector<std::size_t> test_depths(const EnsembleAnalysis& a, const EnsembleOptions& opt) {
+// Test depths: the integers x > top_layer with x <= x_hi - bottom_layer (else the grid point nearest
+// the middle of [max(x_lo, top_layer), max(x_lo, x_hi - bottom_layer)]); in the top layer
+// (`top` = true) x = top_layer / 2 and the integers in [1, top_layer].
+std::vector<std::size_t> test_depths(const EnsembleAnalysis& a, const EnsembleOptions& opt, bool top) {
   std::vector<std::size_t> idx;
   const double x_test_max = a.x_hi - opt.bottom_layer;
-  for (std::size_t k = 0; k < a.x.size(); ++k)
-    if (std::abs(a.x[k] - std::round(a.x[k])) < 1e-9 && a.x[k] >= 1 && a.x[k] <= x_test_max + 1e-9) idx.push_back(k);
-  if (idx.empty() && !a.x.empty()) {
-    const double mid = 0.5 * (a.x_lo + std::max(a.x_lo, x_test_max));
+  auto integer = [](double x) { return std::abs(x - std::round(x)) < 1e-9; };
+  for (std::size_t k = 0; k < a.x.size(); ++k) {
+    const double x = a.x[k];
+    if (top ? (x <= opt.top_layer + 1e-9 && ((integer(x) && x >= 1) || std::abs(x - opt.top_layer / 2) < 0.5 * opt.grid))
+            : (integer(x) && x >= 1 && x > opt.top_layer + 1e-9 && x <= x_test_max + 1e-9))
+      idx.push_back(k);
+  }
+  if (!top && idx.empty() && !a.x.empty()) {
+    const double lo = std::max(a.x_lo, opt.top_layer);
+    const double mid = 0.5 * (lo + std::max(lo, x_test_max));
     std::size_t best = 0;
     for (std::size_t k = 1; k < a.x.size(); ++k)
       if (std::abs(a.x[k] - mid) < std::abs(a.x[best] - mid)) best = k;
@@ -244,11 +253,13 @@ void spread_test(EnsembleAnalysis& a, const EnsembleOptions& opt) {
     a.note = "no pooled estimate of every parameter (kappa_K, I_K, mu_m, mu_I): no model to test against";
     return;
   }
-  for (std::size_t k : test_depths(a, opt)) {
-    std::vector<double> samples;
-    for (const auto& row : a.S) samples.push_back(row[k]);
-    if (a.model_S.S_sd[k] > 0) a.tests.push_back(depth_test(a.x[k], samples, a.model_S.S_mean[k], a.model_S.S_sd[k]));
-  }
+  for (bool top : {false, true})
+    for (std::size_t k : test_depths(a, opt, top)) {
+      std::vector<double> samples;
+      for (const auto& row : a.S) samples.push_back(row[k]);
+      if (a.model_S.S_sd[k] > 0)
+        (top ? a.top_tests : a.tests).push_back(depth_test(a.x[k], samples, a.model_S.S_mean[k], a.model_S.S_sd[k]));
+    }
   if (a.tests.empty()) {
     a.note = "the model's Var S is 0 at every test depth";
     return;
@@ -266,7 +277,10 @@ EnsembleAnalysis analyse_ensemble(const std::vector<EnsembleMember>& members, co
   validate_members(members, parameters);
   EnsembleAnalysis a;
   a.members = int(members.size());
-  for (const EnsembleMember& m : members) a.estimated += m.estimated ? 1 : 0;
+  for (const EnsembleMember& m : members) {
+    a.estimated += m.estimated ? 1 : 0;
+    a.flagged += m.estimated && !m.flagged.empty() ? 1 : 0;
+  }
   a.pooled = pool_members(members, parameters);
   const double kappa_K = pooled_mean(a, "kappa_K"), I_K = pooled_mean(a, "I_K"), mu_m = pooled_mean(a, "mu_m"),
                mu_I = pooled_mean(a, "mu_I");

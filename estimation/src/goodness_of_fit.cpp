@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <boost/math/distributions/gamma.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/tools/minima.hpp>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_multimin.h>
 
 #include "janssen/check.hpp"
 #include "janssen/estimation/data.hpp"
@@ -70,9 +69,9 @@ struct LognormalData {
   double log_d;
 };
 
-double lognormal_nll(const gsl_vector* p, void* params) {
-  const auto* d = static_cast<const LognormalData*>(params);
-  const double m = gsl_vector_get(p, 0), sg = std::exp(gsl_vector_get(p, 1));
+// Minus the log-likelihood at mean log m and sd of log exp(log_sd); +inf where it is not finite.
+double lognormal_nll(double m, double log_sd, const LognormalData* d) {
+  const double sg = std::exp(log_sd);
   double l = 0;
   for (double y : d->s->observed) {
     const double z = (std::log(y) - m) / sg;
@@ -82,7 +81,7 @@ double lognormal_nll(const gsl_vector* p, void* params) {
     const double z = (d->log_d - m) / sg;
     l += static_cast<double>(d->s->censored) * std::log(0.5 * std::erfc(-z / std::sqrt(2.0)));
   }
-  return std::isfinite(l) ? -l : GSL_POSINF;
+  return std::isfinite(l) ? -l : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -122,42 +121,29 @@ AlternativeFit fit_lognormal(const std::vector<double>& values, double d) {
   for (double y : s.observed) v += (std::log(y) - m) * (std::log(y) - m);
   double sg = std::sqrt(v / static_cast<double>(s.observed.size()));
   LognormalData data{&s, d > 0 ? std::log(d) : 0.0};
+  auto nll = [&data](double mean_log, double log_sd) { return lognormal_nll(mean_log, log_sd, &data); };
   if (s.censored > 0) {
-    gsl_error_handler_t* old = gsl_set_error_handler_off();
-    gsl_multimin_function fun{lognormal_nll, 2, &data};
-    gsl_vector* x = gsl_vector_alloc(2);
-    gsl_vector* step = gsl_vector_alloc(2);
-    gsl_vector_set(x, 0, m);
-    gsl_vector_set(x, 1, std::log(sg));
-    gsl_vector_set_all(step, 0.2);
-    gsl_multimin_fminimizer* mz = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
-    gsl_multimin_fminimizer_set(mz, &fun, x, step);
-    int status = GSL_CONTINUE;
-    for (int it = 0; it < 10000 && status == GSL_CONTINUE; ++it) {
-      if (gsl_multimin_fminimizer_iterate(mz) != GSL_SUCCESS) {
-        // No further progress: accept a simplex already small (the minimum is flat to rounding there).
-        status = gsl_multimin_fminimizer_size(mz) < 1e-5 ? GSL_SUCCESS : GSL_ENOPROG;
-        break;
-      }
-      status = gsl_multimin_test_size(gsl_multimin_fminimizer_size(mz), 1e-9);
-    }
-    m = gsl_vector_get(mz->x, 0);
-    sg = std::exp(gsl_vector_get(mz->x, 1));
-    gsl_multimin_fminimizer_free(mz);
-    gsl_vector_free(x);
-    gsl_vector_free(step);
-    gsl_set_error_handler(old);
-    if (status != GSL_SUCCESS)
-      throw EstimationError("GSL_ENOPROG", std::string(fn) + ": simplex minimiser did not converge (the censored lognormal likelihood may have no maximum)");
+    // Profile likelihood: for each log sigma the censored normal likelihood of log y is unimodal in
+    // m (it is concave in (m / sigma, 1 / sigma), Olsen 1978), so nested Brent searches over
+    // m in [m0 - 10 sigma0, m0 + 10 sigma0] and log sigma in [log sigma0 - 3, log sigma0 + 3] (the
+    // uncensored fit of the observed values m0, sigma0: censoring moves both by well under these).
+    const double m0 = m, s0 = sg;
+    auto inner = [&](double log_sd) {
+      return boost::math::tools::brent_find_minima([&](double mm) { return nll(mm, log_sd); }, m0 - 10 * s0, m0 + 10 * s0, 40);
+    };
+    const auto outer =
+        boost::math::tools::brent_find_minima([&](double t) { return inner(t).second; }, std::log(s0) - 3, std::log(s0) + 3, 40);
+    sg = std::exp(outer.first);
+    m = inner(outer.first).first;
+    if (!std::isfinite(outer.second))
+      throw EstimationError("lognormal_no_maximum", std::string(fn) + ": the censored lognormal likelihood is not finite near the data's fit");
   }
   AlternativeFit f;
   f.law = "lognormal";
   f.parameters = 2;
   f.parameter1 = m;
   f.parameter2 = sg;
-  double pv[2] = {m, std::log(sg)};
-  gsl_vector_view p = gsl_vector_view_array(pv, 2);
-  f.log_likelihood = -lognormal_nll(&p.vector, &data);
+  f.log_likelihood = -nll(m, std::log(sg));
   f.aic = 2 * f.parameters - 2 * f.log_likelihood;
   return f;
 }
@@ -221,8 +207,18 @@ GoodnessOfFit goodness_of_fit(const std::vector<double>& values, const GoodnessO
   g.gamma_aic.parameter2 = g.gamma.rate;
   g.gamma_aic.log_likelihood = g.gamma.log_likelihood;
   g.gamma_aic.aic = 4 - 2 * g.gamma.log_likelihood;
-  g.exponential = fit_exponential(values, g.detection_limit);
-  g.lognormal = fit_lognormal(values, g.detection_limit);
+  auto alternative = [&](AlternativeFit& out, const char* law, AlternativeFit (*fit)(const std::vector<double>&, double)) {
+    try {
+      out = fit(values, g.detection_limit);
+    } catch (const std::exception& e) {
+      out = AlternativeFit{};
+      out.law = law;
+      out.aic = std::numeric_limits<double>::quiet_NaN();
+      g.notes.push_back(std::string("the ") + law + " alternative was not fitted: " + e.what());
+    }
+  };
+  alternative(g.exponential, "exponential", fit_exponential);
+  alternative(g.lognormal, "lognormal", fit_lognormal);
   const AlternativeFit* best = &g.gamma_aic;
   if (g.exponential.aic < best->aic) best = &g.exponential;
   if (g.lognormal.aic < best->aic) best = &g.lognormal;

@@ -148,4 +148,32 @@ JanssenFit fit_janssen(const CrossSections& sections, const JanssenFitOptions& o
   return out;
 }
 
+std::vector<double> janssen_fit_block_refits(const CrossSections& sections, const JanssenFit& fit,
+                                             const JanssenFitOptions& options,
+                                             const std::function<double(double)>& weight,
+                                             const std::function<int(double)>& block_of, int blocks) {
+  const double alpha = fit.alpha;
+  const std::size_t n = sections.size();
+  std::vector<double> eps(n), decay(n);
+  std::vector<int> block(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x0 = j > 0 ? sections.x[j - 1] : 0.0, S0 = j > 0 ? sections.S[j - 1] : 0.0;
+    const double dx = sections.x[j] - x0;
+    decay[j] = std::exp(-dx / alpha);
+    eps[j] = sections.S[j] - (S0 * decay[j] - alpha * std::expm1(-dx / alpha));
+    block[j] = block_of(0.5 * (x0 + sections.x[j]));
+  }
+  std::vector<double> out;
+  CrossSections deleted = sections;
+  for (int b = 0; b < blocks; ++b) {
+    double removed = 0;  // sum_{j <= i, block b} e^{-(x_i - x_j)/alpha} eps_j
+    for (std::size_t i = 0; i < n; ++i) {
+      removed = removed * decay[i] + (block[i] == b ? eps[i] : 0.0);
+      deleted.S[i] = sections.S[i] - removed;
+    }
+    out.push_back(fit_janssen(deleted, options, weight).alpha);
+  }
+  return out;
+}
+
 }  // namespace janssen::estimation

@@ -11,6 +11,7 @@
 
 #include "janssen/check.hpp"
 #include "janssen/estimation/friction.hpp"
+#include "janssen/estimation/moving_average.hpp"
 #include "janssen/moments.hpp"
 
 namespace janssen::estimation {
@@ -23,6 +24,12 @@ void Options::validate() const {
   for (double h : gof_h) check::positive(fn, "gof_h[i]", h);
   check::positive(fn, "prediction_h", prediction_h);
   if (prediction_points < 2) check::fail(fn, "prediction_points", prediction_points, "an integer >= 2");
+  check::nonnegative(fn, "top_layer", top_layer);
+  check::finite(fn, "x_min", x_min);
+  check::finite(fn, "x_max", x_max);
+  if (x_min >= 0 && x_max >= 0 && !(x_max > x_min)) check::fail(fn, "x_max", x_max, "a depth > x_min");
+  check::nonnegative(fn, "grain_scale", grain_scale);
+  verdict.validate();
 }
 
 const char* to_string(Termination t) {
@@ -48,11 +55,182 @@ void note(Summary& s, const std::string& stage, const std::exception& e) {
 
 }  // namespace
 
-Summary estimate(const WallContacts& wall, const CrossSections& sections, const Options& options) {
-  options.validate();
+namespace {
+
+// theta = (kappa_K, I_K, mu_I, alpha) -> (mu_m, kappa, I, lambda).
+std::array<double, 4> derived(const double* t) {
+  const double m = solve_mu_m(t[3], t[0], t[1], t[2]);
+  const double kappa = t[0] * m, I = t[1] * t[2] * t[2];
+  return {m, kappa, I, kappa / I};
+}
+
+// Joint delete-a-block jackknife covariance of log theta: the plateau's replicates of the wall
+// group and alpha refitted without the same blocks' innovations. Influences of block b:
+// wall -((B-1)/B)(L_b - mean L) (a block deleted from an average over B blocks), alpha
+// -(log alpha_b - mean log alpha_b) (the block's contribution removed outright); covariance
+// B/(B-1) sum_b I_b I_b', whose wall block is the plateau's own jackknife covariance.
+void joint_covariance(const Plateau& p, const std::vector<double>& alpha_reps, double cov_log[4][4]) {
+  const int B = p.blocks;
+  std::vector<std::array<double, 4>> infl(static_cast<std::size_t>(B));
+  double mean[4] = {0, 0, 0, 0};
+  for (int b = 0; b < B; ++b) {
+    for (int i = 0; i < 3; ++i) mean[i] += p.replicate_logs[b][i] / B;
+    mean[3] += std::log(alpha_reps[b]) / B;
+  }
+  for (int b = 0; b < B; ++b) {
+    for (int i = 0; i < 3; ++i) infl[b][i] = -(B - 1.0) / B * (p.replicate_logs[b][i] - mean[i]);
+    infl[b][3] = -(std::log(alpha_reps[b]) - mean[3]);
+  }
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      double c = 0;
+      for (int b = 0; b < B; ++b) c += infl[b][i] * infl[b][j];
+      cov_log[i][j] = B / (B - 1.0) * c;
+    }
+}
+
+// The weights of the fit (empty: uniform); inverse_model_variance refits at the first estimate.
+std::function<double(double)> fit_weight(const Options& o, const NoiseParameters& p0) {
+  if (o.weighting != JanssenWeighting::inverse_model_variance) return {};
+  const double floor = 1e-3 * variance_inf(p0);
+  return [p0, floor](double x) { return 1 / std::max(x > 0 ? variance(p0, x) : 0.0, floor); };
+}
+
+// The options with the depth range applied to the scan and the fit.
+Options resolved_range(const Options& o, const CrossSections& sections) {
+  Options r = o;
+  const double top = o.x_min >= 0 ? o.x_min : sections.x.front() + o.top_layer;
+  double start = top;
+  try {
+    start = std::max(top, nonnegative_stress_depth(sections));
+  } catch (const std::domain_error&) {
+    // the deepest section has S < 0: moving_averages reports it
+  }
+  r.scan.x_begin = start;
+  r.fit.x_begin = top;
+  if (o.x_max >= 0) {
+    r.scan.x_end = o.x_max;
+    r.fit.bottom_layer = std::max(0.0, sections.x.back() - o.x_max);
+  }
+  return r;
+}
+
+// "" or why the fit ran away: alpha beyond 10 x the deepest fitted depth (S does not saturate over
+// the data), or S above the hydrostatic line S = x on average over the fitted range.
+std::string runaway_reason(const JanssenFit& fit, const CrossSections& sections) {
+  if (!(fit.alpha <= 10 * fit.x_end))
+    return "alpha = " + check::format_value(fit.alpha) + " exceeds 10 x the deepest fitted depth " +
+           check::format_value(fit.x_end) + ": S(x) does not saturate over the data";
+  double excess = 0;
+  int n = 0;
+  for (std::size_t j = 0; j < sections.size(); ++j)
+    if (sections.x[j] >= fit.x_begin && sections.x[j] <= fit.x_end) {
+      excess += sections.S[j] - sections.x[j];
+      ++n;
+    }
+  if (n > 0 && excess / n > 0)
+    return "S(x) lies above the hydrostatic line S = x by " + check::format_value(excess / n) +
+           " on average over the fitted range: the walls pull the material down";
+  return "";
+}
+
+Estimate scaled(const Estimate& e, double c) { return {e.value * c, e.se * c, e.lower * c, e.upper * c}; }
+
+// Steps 3-5 once plateau and fit exist: mu_m, the joint covariance, alpha and the derived
+// quantities with log-scale t_{B-1} intervals, the predictions.
+void parameters(Summary& s, const CrossSections& sections, const Options& options) {
+  const double kK = s.kappa_K.value, IK = s.I_K.value, muI = s.mu_I.value;
+  const double t = boost::math::quantile(boost::math::students_t(s.plateau.blocks - 1), 0.975);
+  {
+    // I = I_K mu_I^2 from the plateau's jackknife alone (it needs no alpha).
+    const double v = s.plateau.cov[1][1] / (IK * IK) + 4 * s.plateau.cov[2][2] / (muI * muI) +
+                     4 * s.plateau.cov[1][2] / (IK * muI);
+    s.intensity = log_interval(IK * muI * muI, IK * muI * muI * std::sqrt(std::max(v, 0.0)), t);
+    s.have_intensity = true;
+  }
+  s.runaway_reason = runaway_reason(s.fit, sections);
+  if (!s.runaway_reason.empty()) {
+    s.runaway = true;
+    s.verdict.verdict = "runaway";
+    s.verdict.reason = s.runaway_reason;
+    throw EstimationError("runaway_fit", "runaway: " + s.runaway_reason + "; mu_m, kappa, lambda are undefined");
+  }
+  double mu_m = solve_mu_m(s.fit.alpha, kK, IK, muI);
+  const std::function<double(double)> weight = fit_weight(options, NoiseParameters::from_paper(kK, IK, mu_m, muI));
+  if (weight) {
+    s.fit = fit_janssen(sections, options.fit, weight);
+    mu_m = solve_mu_m(s.fit.alpha, kK, IK, muI);
+  }
+  s.alpha_se_model = janssen_fit_model_se(s.fit, sections, NoiseParameters::from_paper(kK, IK, mu_m, muI), weight);
+  const Plateau& pl = s.plateau;
+  const std::vector<double> alpha_reps = janssen_fit_block_refits(
+      sections, s.fit, options.fit, weight, [&pl](double x) { return jackknife_block(pl, x); }, pl.blocks);
+  double cov_log[4][4];
+  joint_covariance(pl, alpha_reps, cov_log);
+  const double theta[4] = {kK, IK, muI, s.fit.alpha};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) s.covariance[i][j] = theta[i] * theta[j] * cov_log[i][j];
+  s.alpha = log_interval(s.fit.alpha, s.fit.alpha * std::sqrt(cov_log[3][3]), t);
+  // Derived f(theta): delta method on the log scale, d log f / d log theta_i by central differences.
+  const auto f0 = derived(theta);
+  double grad[4][4];  // grad[q][i] = d log f_q / d log theta_i
+  const double step = 1e-5;
+  for (int i = 0; i < 4; ++i) {
+    double tp[4], tm[4];
+    std::copy(theta, theta + 4, tp);
+    std::copy(theta, theta + 4, tm);
+    tp[i] *= std::exp(step);
+    tm[i] *= std::exp(-step);
+    const auto fp = derived(tp), fm = derived(tm);
+    for (int q = 0; q < 4; ++q) grad[q][i] = (std::log(fp[q]) - std::log(fm[q])) / (2 * step);
+  }
+  Estimate* out[4] = {&s.mu_m, &s.kappa, &s.intensity, &s.lambda};
+  for (int q = 0; q < 4; ++q) {
+    double v = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) v += grad[q][i] * cov_log[i][j] * grad[q][j];
+    *out[q] = log_interval(f0[q], f0[q] * std::sqrt(std::max(v, 0.0)), t);
+  }
+  s.mu_m_deterministic = 1 / (s.fit.alpha * kK);
+  s.have_parameters = true;
+  s.verdict = janssen_fit_verdict(sections, s.fit, options.fit, weight, kK, IK, muI, options.verdict);
+  std::vector<double> xs;
+  const double x_hi = sections.x.back() - options.prediction_h;
+  if (x_hi > 0)
+    for (int i = 1; i <= options.prediction_points; ++i) xs.push_back(x_hi * i / options.prediction_points);
+  s.predictions = predict(kK, IK, mu_m, muI, xs, options.prediction_h);
+}
+
+void goodness_of_fit_stage(Summary& s, const WallContacts& wall, const CrossSections& sections, const Options& options) {
+  for (double h : options.gof_h) {
+    GoodnessOfFitAtH g;
+    g.h = h;
+    try {
+      MovingAverageOptions mo;
+      mo.x_begin = options.scan.x_begin;
+      mo.x_end = options.scan.x_end;
+      const WindowSeries w = moving_averages(wall, sections, h, mo);
+      g.result = goodness_of_fit(w.K, options.gof);
+      g.ok = true;
+      for (const std::string& n : g.result.notes) s.notes.push_back("goodness of fit at h = " + check::format_value(h) + ": " + n);
+    } catch (const std::exception& e) {
+      g.message = e.what();
+      note(s, "goodness of fit at h = " + check::format_value(h), e);
+    }
+    s.goodness_of_fit.push_back(g);
+  }
+}
+
+}  // namespace
+
+Summary estimate(const WallContacts& wall, const CrossSections& sections, const Options& requested) {
+  requested.validate();
   wall.validate();
   sections.validate();
+  const Options options = resolved_range(requested, sections);
   Summary s;
+  s.x_min = options.scan.x_begin;
+  s.x_max = options.scan.x_end < 0 ? sections.x.back() : options.scan.x_end;
   s.scan = window_scan(wall, sections, options.scan);
   try {
     s.plateau = plateau_estimate(wall, sections, options.scan);
@@ -71,87 +249,24 @@ Summary estimate(const WallContacts& wall, const CrossSections& sections, const 
   }
   if (s.have_plateau && s.have_fit) {
     try {
-      const double kK = s.kappa_K.value, IK = s.I_K.value, muI = s.mu_I.value;
-      double mu_m = solve_mu_m(s.fit.alpha, kK, IK, muI);
-      std::function<double(double)> weight;
-      if (options.weighting == JanssenWeighting::inverse_model_variance) {
-        const NoiseParameters p0 = NoiseParameters::from_paper(kK, IK, mu_m, muI);
-        const double floor = 1e-3 * variance_inf(p0);
-        weight = [p0, floor](double x) { return 1 / std::max(x > 0 ? variance(p0, x) : 0.0, floor); };
-        s.fit = fit_janssen(sections, options.fit, weight);
-        mu_m = solve_mu_m(s.fit.alpha, kK, IK, muI);
-      }
-      const NoiseParameters p = NoiseParameters::from_paper(kK, IK, mu_m, muI);
-      const double alpha_se = janssen_fit_model_se(s.fit, sections, p, weight);
-      s.alpha = log_interval(s.fit.alpha, alpha_se);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) s.covariance[i][j] = s.plateau.cov[i][j];
-      s.covariance[3][3] = alpha_se * alpha_se;
-      // Derived quantities f(theta), theta = (kappa_K, I_K, mu_I, alpha); delta method by central differences.
-      const double theta[4] = {kK, IK, muI, s.fit.alpha};
-      auto derived = [](const double* t) {
-        const double m = solve_mu_m(t[3], t[0], t[1], t[2]);
-        const double kappa = t[0] * m, I = t[1] * t[2] * t[2];
-        return std::array<double, 4>{m, kappa, I, kappa / I};
-      };
-      const auto f0 = derived(theta);
-      double grad[4][4];  // grad[q][i] = d f_q / d theta_i
-      for (int i = 0; i < 4; ++i) {
-        double tp[4], tm[4];
-        std::copy(theta, theta + 4, tp);
-        std::copy(theta, theta + 4, tm);
-        const double step = 1e-5 * theta[i];
-        tp[i] += step;
-        tm[i] -= step;
-        const auto fp = derived(tp), fm = derived(tm);
-        for (int q = 0; q < 4; ++q) grad[q][i] = (fp[q] - fm[q]) / (2 * step);
-      }
-      double se[4];
-      for (int q = 0; q < 4; ++q) {
-        double v = 0;
-        for (int i = 0; i < 4; ++i)
-          for (int j = 0; j < 4; ++j) v += grad[q][i] * s.covariance[i][j] * grad[q][j];
-        se[q] = std::sqrt(std::max(v, 0.0));
-      }
-      // Derived quantities depend on the jackknife covariance (B - 1 degrees of freedom): t quantile.
-      const double t = boost::math::quantile(boost::math::students_t(s.plateau.blocks - 1), 0.975);
-      s.mu_m = log_interval(f0[0], se[0], t);
-      s.kappa = log_interval(f0[1], se[1], t);
-      s.intensity = log_interval(f0[2], se[2], t);
-      s.lambda = log_interval(f0[3], se[3], t);
-      s.mu_m_deterministic = 1 / (s.fit.alpha * kK);
-      s.have_parameters = true;
-      std::vector<double> xs;
-      const double x_hi = sections.x.back() - options.prediction_h;
-      if (x_hi > 0)
-        for (int i = 1; i <= options.prediction_points; ++i) xs.push_back(x_hi * i / options.prediction_points);
-      s.predictions = predict(kK, IK, mu_m, muI, xs, options.prediction_h);
+      parameters(s, sections, options);
     } catch (const std::exception& e) {
-      note(s, "friction coefficients", e);
+      note(s, s.runaway ? "janssen fit" : "friction coefficients", e);
     }
   }
-  for (double h : options.gof_h) {
-    GoodnessOfFitAtH g;
-    g.h = h;
-    try {
-      MovingAverageOptions mo;
-      mo.x_begin = options.scan.x_begin;
-      mo.x_end = options.scan.x_end;
-      const WindowSeries w = moving_averages(wall, sections, h, mo);
-      g.result = goodness_of_fit(w.K, options.gof);
-      g.ok = true;
-    } catch (const std::exception& e) {
-      g.message = e.what();
-      note(s, "goodness of fit at h = " + check::format_value(h), e);
-    }
-    s.goodness_of_fit.push_back(g);
+  if (s.have_intensity && options.grain_scale > 0) {
+    s.grain_scale = options.grain_scale;
+    s.I_K_grain = scaled(s.I_K, options.grain_scale);
+    s.intensity_grain = scaled(s.intensity, options.grain_scale);
+    s.have_grain = true;
   }
+  goodness_of_fit_stage(s, wall, sections, options);
   for (const ScanRow& r : s.scan)
     if (!r.ok || !r.mu_I_ok) {
       if (!s.message.empty()) s.message += "\n";
       s.message += "window scan at h = " + check::format_value(r.h) + (r.ok ? " (mu_I)" : "") + ": " + r.message;
     }
-  s.termination = !s.have_parameters ? Termination::failure
+  s.termination = !s.have_parameters && !(s.runaway && s.have_plateau) ? Termination::failure
                   : s.message.empty() ? Termination::success
                                       : Termination::partial;
   return s;
@@ -199,17 +314,29 @@ std::string Summary::full_report() const {
   row("alpha", alpha, have_parameters);
   row("mu_m", mu_m, have_parameters);
   row("kappa", kappa, have_parameters);
-  row("intensity", intensity, have_parameters);
+  row("intensity", intensity, have_intensity);
+  if (have_grain) {
+    r += line("(grain units: x R / sqrt(a b) = %.5g)", grain_scale);
+    row("I_K_grain", I_K_grain, true);
+    row("intensity_grain", intensity_grain, true);
+  }
   row("lambda", lambda, have_parameters);
   if (have_fit) {
     r += line("\nJanssen fit over x in [%.4g, %.4g], %zu sections: alpha = %.6g, GSL %s (%s, %d iterations),",
               fit.x_begin, fit.x_end, fit.points, fit.alpha, fit.gsl_status.c_str(), fit.stop_reason.c_str(),
               fit.iterations);
     r += line("  residual sd %.4g, lsq se %.3g (independent residuals), model se %.3g",
-              fit.residual_sd, fit.alpha_se_lsq, have_parameters ? alpha.se : 0.0);
+              fit.residual_sd, fit.alpha_se_lsq, have_parameters ? alpha_se_model : 0.0);
     r += line("  deterministic Janssen: kappa = 1/alpha = %.5g, mu = 1/(alpha kappa_K) = %.5g", fit.kappa_deterministic,
               have_parameters ? mu_m_deterministic : 0.0);
+    if (verdict.tested)
+      r += line("  verdict: %s (cusum of the whitened innovations T = %.4g, bootstrap p = %.3g over %d profiles)",
+                verdict.verdict.c_str(), verdict.statistic, verdict.p_value, verdict.bootstrap_samples);
+    else
+      r += line("  verdict: %s%s%s", verdict.verdict.c_str(), verdict.reason.empty() ? "" : ": ", verdict.reason.c_str());
   }
+  r += line("depth range: scan x in [%.4g, %.4g]", x_min, x_max);
+  for (const std::string& n : notes) r += line("note: %s", n.c_str());
   r += line("\nwindow scan (non-overlapping windows; plateau h in [%.3g, %.3g], %d jackknife blocks; mu_I by %s)",
             plateau.h_lo, plateau.h_hi, plateau.blocks, to_string(scan.empty() ? plateau.mu_I_method : scan.front().mu_I_method));
   r += line("%6s %7s %5s %10s %10s %9s %8s %9s %8s %9s %8s", "h", "windows", "zeros", "k", "lambda", "kappa_K", "se",

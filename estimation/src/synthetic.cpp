@@ -1,5 +1,6 @@
 #include "janssen/estimation/synthetic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -18,6 +19,7 @@ void SyntheticSiloOptions::validate() const {
   check::positive(fn, "section_spacing", section_spacing);
   if (cell > section_spacing) check::fail(fn, "cell", cell, "a value <= section_spacing");
   if (section_spacing > depth / 10) check::fail(fn, "section_spacing", section_spacing, "a value <= depth / 10");
+  check::nonnegative(fn, "top_ramp", top_ramp);
   const double ratio = section_spacing / cell;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
     check::fail(fn, "section_spacing", section_spacing, "an integer multiple of cell");
@@ -37,7 +39,9 @@ SyntheticSilo synthetic_silo(const SyntheticSiloOptions& o) {
   double S = 0;
   out.sections.add(0.0, 0.0);
   for (long i = 0; i < cells; ++i) {
-    const double kl = k_wall(rng), kr = k_wall(rng), gl = g_wall(rng), gr = g_wall(rng);
+    const double xc = (static_cast<double>(i) + 0.5) * d;
+    const double ramp = o.top_ramp > 0 ? std::min(1.0, xc / o.top_ramp) : 1.0;
+    const double kl = k_wall(rng), kr = k_wall(rng), gl = ramp * g_wall(rng), gr = ramp * g_wall(rng);
     const double Y = 0.5 * (gl + gr);
     // Exact cell update and cell mean of S for G = Y / d inside the cell:
     //   f = (1 - e^-Y) / Y (-> 1 at Y = 0), S_end = S f' ... written with expm1 for small Y.
@@ -45,7 +49,6 @@ SyntheticSilo synthetic_silo(const SyntheticSiloOptions& o) {
     const double g = Y > 1e-8 ? (1 - f) / Y : 0.5 - Y / 6;                   // (1 - f) / Y
     const double S_next = S * std::exp(-Y) + d * f;
     const double S_bar = S * f + d * g;                                     // (1/d) int_cell S
-    const double xc = (static_cast<double>(i) + 0.5) * d;
     out.wall.add(xc, Side::left, kl * S_bar, gl * S_bar);
     out.wall.add(xc, Side::right, kr * S_bar, gr * S_bar);
     S = S_next;

@@ -26,7 +26,8 @@ void ScanOptions::validate() const {
   if (in == 0)
     throw std::invalid_argument(std::string(fn) + ": no h of h_grid lies in the plateau range [" +
                                 check::format_value(plateau_lo) + ", " + check::format_value(plateau_hi) + "]");
-  if (jackknife_blocks < 3) check::fail(fn, "jackknife_blocks", jackknife_blocks, "an integer >= 3");
+  if (jackknife_blocks != 0 && jackknife_blocks < 3)
+    check::fail(fn, "jackknife_blocks", jackknife_blocks, "0 (automatic) or an integer >= 3");
   if (!std::isfinite(x_begin)) check::fail(fn, "x_begin", x_begin, "a finite depth");
   if (!std::isfinite(x_end)) check::fail(fn, "x_end", x_end, "a finite depth");
   mle.validate();
@@ -168,6 +169,11 @@ std::vector<ScanRow> window_scan(const WallContacts& wall, const CrossSections& 
   return rows;
 }
 
+int jackknife_block(const Plateau& p, double x) {
+  const int b = static_cast<int>(std::floor((x - p.block_x0) / (p.block_x1 - p.block_x0) * p.blocks));
+  return std::min(std::max(b, 0), p.blocks - 1);
+}
+
 Plateau plateau_estimate(const WallContacts& wall, const CrossSections& sections, const ScanOptions& requested) {
   requested.validate();
   const ScanOptions options = resolved(requested, wall);
@@ -175,18 +181,17 @@ Plateau plateau_estimate(const WallContacts& wall, const CrossSections& sections
   p.mu_I_method = options.friction_ratio;
   p.h_lo = options.plateau_lo;
   p.h_hi = options.plateau_hi;
-  p.blocks = options.jackknife_blocks;
   for (double h : options.h_grid)
     if (h >= options.plateau_lo * (1 - 1e-12) && h <= options.plateau_hi * (1 + 1e-12)) p.h_used.push_back(h);
   std::vector<WindowSeries> series;
   for (double h : p.h_used) series.push_back(moving_averages(wall, sections, h, window_options(options)));
-  const double a0 = options.x_begin < 0 ? sections.x.front() : options.x_begin;
-  const double a1 = options.x_end < 0 ? sections.x.back() : options.x_end;
-  const int B = options.jackknife_blocks;
-  auto block_of = [&](double xc) {
-    const int b = static_cast<int>(std::floor((xc - a0) / (a1 - a0) * B));
-    return std::min(std::max(b, 0), B - 1);
-  };
+  p.block_x0 = series.front().x_begin.empty() ? sections.x.front() : series.front().x_begin.front();
+  p.block_x1 = options.x_end < 0 ? sections.x.back() : options.x_end;
+  p.blocks = options.jackknife_blocks > 0
+                 ? options.jackknife_blocks
+                 : std::clamp(static_cast<int>(std::floor((p.block_x1 - p.block_x0) / p.h_used.back())), 3, 20);
+  const int B = p.blocks;
+  auto block_of = [&](double xc) { return jackknife_block(p, xc); };
   // Plateau average with block `drop` left out (drop = -1: all data).
   auto average = [&](int drop) {
     Point sum{0, 0, 0};
@@ -217,6 +222,7 @@ Plateau plateau_estimate(const WallContacts& wall, const CrossSections& sections
   std::vector<Point> reps;
   for (int b = 0; b < B; ++b) reps.push_back(average(b));
   auto logs = [](const Point& q) { return std::array<double, 3>{std::log(q.kappa_K), std::log(q.I_K), std::log(q.mu_I)}; };
+  for (const Point& r : reps) p.replicate_logs.push_back(logs(r));
   std::array<double, 3> mean{0, 0, 0};
   for (const Point& r : reps)
     for (int i = 0; i < 3; ++i) mean[i] += logs(r)[i] / B;

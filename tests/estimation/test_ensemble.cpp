@@ -101,7 +101,8 @@ TEST_CASE("ensemble: members drawn from the model give S functions within 4 SE o
     worst = std::max(worst, std::abs(a.S_function.mean[k] - a.model_S.S_mean[k]) / (a.model_S.S_sd[k] / std::sqrt(40.0)));
   CHECK(worst < 4);
   CHECK(a.tested);
-  CHECK(a.tests.size() == 10);  // x = 1 ... 10 = 12 - bottom layer 2
+  CHECK(a.tests.size() == 9);  // x = 2 ... 10: below the top layer 1, above 12 - bottom layer 2
+  CHECK(a.top_tests.size() == 2);  // x = 0.5, 1
   CHECK(a.consistent);
   CHECK(a.windows.series.size() == 40);
   CHECK(a.windows.K.mean.size() == a.windows.x_begin.size());

@@ -1,14 +1,21 @@
 // validate_estimation: the section-4 procedure on synthetic silos drawn from the model with known
-// parameters (janssen::estimation::synthetic_silo). For each of kappa_K, I_K, mu_m, mu_I, alpha (and
-// the derived kappa, I, lambda) it prints the bias, the spread of the estimates against the mean
-// reported standard error, and the coverage of the reported 95% intervals. Exit status 1 when a
-// coverage of the five estimated parameters leaves 95% +- tolerance (default 3 points; in --quick
-// mode 8 points, which at 100 replicates is 3.7 binomial standard errors).
+// parameters (janssen::estimation::synthetic_silo). For each of kappa_K, I_K, mu_m, mu_I, alpha and
+// the derived kappa, I, lambda it prints the bias, the spread of the estimates against the mean
+// reported standard error, the rms z-score (estimate - truth) / se and the coverage of the reported
+// 95% intervals.
+//  - single-cell mode (default): the paper's e = 1.21 values at --depth; exit status 1 when a
+//    coverage of the five estimated parameters leaves 95% +- tolerance (default 3 points; in --quick
+//    mode 8 points, which at 100 replicates is 3.7 binomial standard errors);
+//  - coverage-table mode (--sets, --depths): one cell per parameter set and depth, a markdown table
+//    of the coverage of all eight quantities (docs/estimation.md); exit status 1 when one leaves
+//    [93%, 97%].
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,6 +28,177 @@
 
 using namespace janssen::estimation;
 
+namespace {
+
+const char* const kNames[8] = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda"};
+
+struct ParameterSet {
+  const char* name;
+  double kappa_K, I_K, mu_m, mu_I;
+};
+
+// The paper's Tables 2 and 3.
+const ParameterSet kSets[] = {
+    {"e1.21", 0.90, 0.25, 0.330, 0.425},
+    {"e2.25", 0.70, 0.15, 0.412, 0.528},
+    {"e3.00", 0.80, 0.18, 0.458, 0.534},
+    {"e4.00", 0.86, 0.71, 0.521, 0.625},
+};
+
+struct Cell {
+  std::vector<std::vector<double>> values, ses;  // [quantity][replicate]
+  std::vector<double> truth;
+  std::vector<int> covered, defined;
+  int replicates = 0, failures = 0, flagged = 0;
+  double seconds = 0;
+};
+
+std::vector<double> true_values(const SyntheticSiloOptions& t) {
+  const janssen::NoiseParameters p = janssen::NoiseParameters::from_paper(t.kappa_K, t.I_K, t.mu_m, t.mu_I);
+  return {t.kappa_K, t.I_K, t.mu_m, t.mu_I, 1 / p.P1(), p.kappa(), p.intensity(), p.lambda()};
+}
+
+Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t seed, const Options& options) {
+  Cell c;
+  c.truth = true_values(truth);
+  c.values.assign(8, {});
+  c.ses.assign(8, {});
+  c.covered.assign(8, 0);
+  c.defined.assign(8, 0);
+  c.replicates = replicates;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int r = 0; r < replicates; ++r) {
+    SyntheticSiloOptions o = truth;
+    o.seed = seed + static_cast<std::uint64_t>(r);
+    const SyntheticSilo silo = synthetic_silo(o);
+    const Summary s = estimate(silo.wall, silo.sections, options);
+    if (!s.have_parameters) {
+      ++c.failures;
+      std::fprintf(stderr, "replicate %d (seed %llu): %s\n", r, static_cast<unsigned long long>(o.seed), s.message.c_str());
+      continue;
+    }
+    const Estimate e[8] = {s.kappa_K, s.I_K, s.mu_m, s.mu_I, s.alpha, s.kappa, s.intensity, s.lambda};
+    for (int q = 0; q < 8; ++q) {
+      c.values[q].push_back(e[q].value);
+      c.ses[q].push_back(e[q].se);
+      c.covered[q] += e[q].lower <= c.truth[q] && c.truth[q] <= e[q].upper;
+    }
+  }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
+struct Row {
+  double mean, sd, mean_se, rms_z, coverage;
+};
+
+Row row_of(const Cell& c, int q) {
+  const std::vector<double>& v = c.values[q];
+  const double n = static_cast<double>(v.size());
+  double m = 0, m2 = 0, mse = 0, z2 = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    m += v[i];
+    m2 += v[i] * v[i];
+    mse += c.ses[q][i];
+    const double z = (v[i] - c.truth[q]) / c.ses[q][i];
+    z2 += z * z;
+  }
+  m /= n;
+  return {m, std::sqrt(std::max(m2 / n - m * m, 0.0)), mse / n, std::sqrt(z2 / n), c.covered[q] / n};
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+void print_cell(const Cell& c, int n) {
+  std::printf("%-10s %10s %10s %9s %10s %10s %7s %9s %9s\n", "parameter", "truth", "mean", "rel.bias", "sd", "mean se",
+              "rms z", "coverage", "+-2se");
+  for (int q = 0; q < 8; ++q) {
+    const Row r = row_of(c, q);
+    std::printf("%-10s %10.5g %10.5g %+8.2f%% %10.4g %10.4g %7.3f %8.1f%% %8.1f%%\n", kNames[q], c.truth[q], r.mean,
+                100 * (r.mean - c.truth[q]) / c.truth[q], r.sd, r.mean_se, r.rms_z, 100 * r.coverage,
+                200 * std::sqrt(r.coverage * (1 - r.coverage) / n));
+  }
+}
+
+int table_mode(const std::string& sets_text, const std::string& depths_text, int replicates, std::uint64_t seed,
+               const Options& options) {
+  std::vector<double> depths;
+  for (const std::string& d : split(depths_text.empty() ? "5,10,20" : depths_text)) depths.push_back(std::stod(d));
+  std::vector<const ParameterSet*> sets;
+  for (const std::string& name : split(sets_text)) {
+    const ParameterSet* found = nullptr;
+    for (const ParameterSet& s : kSets)
+      if (name == s.name) found = &s;
+    if (!found) {
+      std::fprintf(stderr, "validate_estimation: --sets: unknown set '%s' (expected e1.21, e2.25, e3.00, e4.00)\n", name.c_str());
+      return 2;
+    }
+    sets.push_back(found);
+  }
+  bool ok = true;
+  std::string table = "| set | depth | n | kappa_K | I_K | mu_m | mu_I | alpha | kappa | intensity | lambda | s/silo |\n"
+                      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const ParameterSet* ps : sets)
+    for (double depth : depths) {
+      SyntheticSiloOptions truth;
+      truth.kappa_K = ps->kappa_K;
+      truth.I_K = ps->I_K;
+      truth.mu_m = ps->mu_m;
+      truth.mu_I = ps->mu_I;
+      truth.depth = depth;
+      const Cell c = run_cell(truth, replicates, seed, options);
+      const int n = c.replicates - c.failures;
+      std::printf("\nset %s (kappa_K %g, I_K %g, mu_m %g, mu_I %g), depth %g R: %d silos, %d failed, %.1f s\n", ps->name,
+                  ps->kappa_K, ps->I_K, ps->mu_m, ps->mu_I, depth, c.replicates, c.failures, c.seconds);
+      print_cell(c, n);
+      std::fflush(stdout);
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "| %s | %g | %d |", ps->name, depth, n);
+      table += buf;
+      for (int q = 0; q < 8; ++q) {
+        const double cov = row_of(c, q).coverage;
+        ok = ok && cov >= 0.93 && cov <= 0.97;
+        std::snprintf(buf, sizeof buf, " %.1f%s |", 100 * cov, cov >= 0.93 && cov <= 0.97 ? "" : " *");
+        table += buf;
+      }
+      std::snprintf(buf, sizeof buf, " %.3f |\n", c.seconds / c.replicates);
+      table += buf;
+      ok = ok && c.failures <= c.replicates / 100;
+    }
+  std::printf("\ncoverage of the 95%% intervals (%d silos per cell, seeds %llu..; * outside [93%%, 97%%])\n\n%s", replicates,
+              static_cast<unsigned long long>(seed), table.c_str());
+  std::printf("\nall cells within [93%%, 97%%]: %s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
+
+int export_csv(const std::string& dir, const SyntheticSiloOptions& truth, std::uint64_t seed) {
+  SyntheticSiloOptions o = truth;
+  o.seed = seed;
+  const SyntheticSilo silo = synthetic_silo(o);
+  std::ofstream wall(dir + "/wall.csv"), sec(dir + "/section.csv");
+  wall << "x,side,normal,shear\n" << std::setprecision(17);
+  for (std::size_t i = 0; i < silo.wall.size(); ++i)
+    wall << silo.wall.x[i] << "," << (silo.wall.side[i] == Side::left ? "left" : "right") << "," << silo.wall.normal[i]
+         << "," << silo.wall.shear[i] << "\n";
+  sec << "x,S\n" << std::setprecision(17);
+  for (std::size_t j = 0; j < silo.sections.size(); ++j) sec << silo.sections.x[j] << "," << silo.sections.S[j] << "\n";
+  if (!wall || !sec) {
+    std::fprintf(stderr, "validate_estimation: cannot write %s/wall.csv or section.csv\n", dir.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/wall.csv (%zu contacts) and %s/section.csv (%zu sections), seed %llu\n", dir.c_str(),
+              silo.wall.size(), dir.c_str(), silo.sections.size(), static_cast<unsigned long long>(seed));
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"validate_estimation: bias and coverage of the section-4 procedure on synthetic silos"};
   int replicates = 1000;
@@ -28,7 +206,8 @@ int main(int argc, char** argv) {
   double depth = 40.0;
   double tolerance = -1;
   std::uint64_t seed = 20260613;
-  app.add_option("--replicates", replicates, "number of synthetic silos (default 1000; --quick: 100)")->check(CLI::Range(10, 1000000));
+  app.add_option("--replicates", replicates, "number of synthetic silos (per cell; default 1000; --quick: 100)")
+      ->check(CLI::Range(10, 1000000));
   app.add_flag("--quick", quick, "100 replicates, coverage tolerance 8 points (for the default ctest run)");
   app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of replicate 0; replicate r uses seed + r");
@@ -40,90 +219,34 @@ int main(int argc, char** argv) {
   std::string export_dir;
   app.add_option("--export-csv", export_dir,
                  "write replicate 0 as <dir>/wall.csv and <dir>/section.csv (the `janssen estimate` inputs) and exit");
+  std::string sets_text, depths_text;
+  app.add_option("--sets", sets_text,
+                 "coverage-table mode: comma list of parameter sets e1.21, e2.25, e3.00, e4.00 (the paper's Tables 2-3)");
+  app.add_option("--depths", depths_text, "coverage-table mode: comma list of fill depths in units of R (default 5,10,20)");
   CLI11_PARSE(app, argc, argv);
   if (quick && app.count("--replicates") == 0) replicates = 100;
   if (tolerance < 0) tolerance = quick ? 0.08 : 0.03;
 
   SyntheticSiloOptions truth;
   truth.depth = depth;
-  const janssen::NoiseParameters p = janssen::NoiseParameters::from_paper(truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I);
-  const char* names[8] = {"kappa_K", "I_K", "mu_m", "mu_I", "alpha", "kappa", "intensity", "lambda"};
-  const double true_value[8] = {truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, 1 / p.P1(), p.kappa(), p.intensity(), p.lambda()};
-  if (!export_dir.empty()) {
-    SyntheticSiloOptions o = truth;
-    o.seed = seed;
-    const SyntheticSilo silo = synthetic_silo(o);
-    std::ofstream wall(export_dir + "/wall.csv"), sec(export_dir + "/section.csv");
-    wall << "x,side,normal,shear\n" << std::setprecision(17);
-    for (std::size_t i = 0; i < silo.wall.size(); ++i)
-      wall << silo.wall.x[i] << "," << (silo.wall.side[i] == Side::left ? "left" : "right") << ","
-           << silo.wall.normal[i] << "," << silo.wall.shear[i] << "\n";
-    sec << "x,S\n" << std::setprecision(17);
-    for (std::size_t j = 0; j < silo.sections.size(); ++j) sec << silo.sections.x[j] << "," << silo.sections.S[j] << "\n";
-    if (!wall || !sec) {
-      std::fprintf(stderr, "validate_estimation: cannot write %s/wall.csv or section.csv\n", export_dir.c_str());
-      return 1;
-    }
-    std::printf("wrote %s/wall.csv (%zu contacts) and %s/section.csv (%zu sections), seed %llu\n", export_dir.c_str(),
-                silo.wall.size(), export_dir.c_str(), silo.sections.size(), static_cast<unsigned long long>(seed));
-    return 0;
-  }
+  if (!export_dir.empty()) return export_csv(export_dir, truth, seed);
   Options options;
   options.gof_h = {};  // goodness of fit is not part of this validation
   if (mu_I_method == "sd") options.scan.friction_ratio = FrictionRatioMethod::sd_ratio;
   if (mu_I_method == "mle") options.scan.friction_ratio = FrictionRatioMethod::gamma_intensities;
   options.prediction_points = 2;
+  if (!sets_text.empty()) return table_mode(sets_text, depths_text, replicates, seed, options);
 
-  std::vector<std::vector<double>> values(8), ses(8);
-  std::vector<int> covered(8, 0);
-  int failures = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < replicates; ++r) {
-    SyntheticSiloOptions o = truth;
-    o.seed = seed + static_cast<std::uint64_t>(r);
-    const SyntheticSilo silo = synthetic_silo(o);
-    const Summary s = estimate(silo.wall, silo.sections, options);
-    if (!s.have_parameters) {
-      ++failures;
-      std::fprintf(stderr, "replicate %d (seed %llu): %s\n", r, static_cast<unsigned long long>(o.seed), s.message.c_str());
-      continue;
-    }
-    const Estimate e[8] = {s.kappa_K, s.I_K, s.mu_m, s.mu_I, s.alpha, s.kappa, s.intensity, s.lambda};
-    for (int q = 0; q < 8; ++q) {
-      values[q].push_back(e[q].value);
-      ses[q].push_back(e[q].se);
-      covered[q] += e[q].lower <= true_value[q] && true_value[q] <= e[q].upper;
-    }
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int n = replicates - failures;
+  const Cell c = run_cell(truth, replicates, seed, options);
+  const int n = replicates - c.failures;
   std::printf("validate_estimation: %d synthetic silos (depth %g R, cell %g, sections every %g), seeds %llu..%llu, %.1f s\n",
               replicates, depth, truth.cell, truth.section_spacing, static_cast<unsigned long long>(seed),
-              static_cast<unsigned long long>(seed + replicates - 1), seconds);
+              static_cast<unsigned long long>(seed + replicates - 1), c.seconds);
   std::printf("truth: kappa_K = %g, I_K = %g, mu_m = %g, mu_I = %g (paper e = 1.21); mu_I method %s; failed replicates: %d\n",
-              truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, mu_I_method.c_str(), failures);
-  std::printf("%-10s %10s %10s %9s %10s %10s %9s %9s\n", "parameter", "truth", "mean", "rel.bias", "sd", "mean se",
-              "coverage", "+-2se");
-  bool ok = n > 0 && failures <= replicates / 100;
-  for (int q = 0; q < 8; ++q) {
-    double m = 0, m2 = 0, mse = 0;
-    for (std::size_t i = 0; i < values[q].size(); ++i) {
-      m += values[q][i];
-      m2 += values[q][i] * values[q][i];
-      mse += ses[q][i];
-    }
-    m /= n;
-    mse /= n;
-    const double sd = std::sqrt(std::max(m2 / n - m * m, 0.0));
-    const double cov = static_cast<double>(covered[q]) / n;
-    const double cov_se = std::sqrt(cov * (1 - cov) / n);
-    const bool checked = q < 5;
-    const bool pass = !checked || std::abs(cov - 0.95) <= tolerance;
-    ok = ok && pass;
-    std::printf("%-10s %10.5g %10.5g %+8.2f%% %10.4g %10.4g %8.1f%% %8.1f%% %s\n", names[q], true_value[q], m,
-                100 * (m - true_value[q]) / true_value[q], sd, mse, 100 * cov, 200 * cov_se,
-                checked ? (pass ? "ok" : "FAIL") : "(not checked)");
-  }
+              truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, mu_I_method.c_str(), c.failures);
+  print_cell(c, n);
+  bool ok = n > 0 && c.failures <= replicates / 100;
+  for (int q = 0; q < 5; ++q) ok = ok && std::abs(row_of(c, q).coverage - 0.95) <= tolerance;
   std::printf("coverage required: 95%% +- %.1f points for kappa_K, I_K, mu_m, mu_I, alpha: %s\n", 100 * tolerance,
               ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;

@@ -60,8 +60,11 @@ struct EnsembleOptions {
   double step_fraction = 0.05;  // window starts every step_fraction h
   double grid = 0.05;           // depth step of the S(x) functions (units of R)
   double alpha = 0.05;          // false-alarm rate of the consistency test (Bonferroni family)
-  // Test depths are x = 1, 2, ... <= (deepest common section) - bottom_layer: the floor's boundary
-  // layer, which the Janssen fit also leaves out (JanssenFitOptions::bottom_layer, same default).
+  // Test depths are the integers x > top_layer with x <= (deepest common section) - bottom_layer:
+  // below the hydrostatic top layer and above the floor's boundary layer, which the estimation also
+  // leaves out (Options::top_layer, JanssenFitOptions::bottom_layer, same defaults). The top layer
+  // is tested separately (x = top_layer / 2 and the integers <= top_layer), outside the verdict.
+  double top_layer = 1.0;
   double bottom_layer = 2.0;
   void validate() const;        // std::invalid_argument naming the field
 };
@@ -70,6 +73,9 @@ struct EnsembleOptions {
 struct EnsembleMember {
   std::string label;
   bool estimated = false;          // false: left out of the pooled estimates, kept in the S(x) functions
+  std::string flagged;             // non-empty (why): the model does not describe this member (e.g. the
+                                   // Janssen fit verdict "rejected" or "runaway"): left out of the
+                                   // pooled estimates, kept in the S(x) functions
   std::vector<double> value, se;   // one entry per name of `parameters` (NaN: not available)
   WallContacts wall;               // as measured (not validated: moving_averages may refuse them)
   CrossSections sections;          // at least one section
@@ -91,6 +97,7 @@ struct EnsembleWindows {
 
 struct EnsembleAnalysis {
   int members = 0, estimated = 0;
+  int flagged = 0;                        // estimated members left out of the pooling as flagged
   std::vector<PooledEstimate> pooled;     // one per name of `parameters`
   bool have_model = false;                // pooled kappa_K, I_K, mu_m, mu_I all usable
   double x_lo = 0, x_hi = 0;              // common depth range of the sections
@@ -100,6 +107,7 @@ struct EnsembleAnalysis {
   Predictions model_S;                    // at the pooled estimates, empty without a model
   EnsembleWindows windows;
   std::vector<DepthTest> tests;
+  std::vector<DepthTest> top_tests;       // in the top layer: reported, not part of the verdict
   bool tested = false;        // false: fewer than 2 realizations or no model (see note)
   bool consistent = false;    // every test p >= alpha / (2K)
   double min_p = 1;

@@ -10,7 +10,8 @@
 // p-values by parametric bootstrap: B samples of size n from the fitted gamma, censored at the same
 // d, refitted with the same MLE; p = (1 + #{T* >= T}) / (B + 1). The parameters are estimated, so the
 // textbook tables do not apply; the bootstrap accounts for that.
-// Alternatives: exponential and lognormal laws fitted by maximum likelihood with the same censoring;
+// Alternatives: exponential and lognormal laws fitted by maximum likelihood with the same censoring
+// (lognormal: profile likelihood in sigma, nested Brent searches; exponential: Brent);
 // AIC = 2 p - 2 log L (p = 2, 1, 2 for gamma, exponential, lognormal), smaller is better.
 #include <cstdint>
 #include <string>
@@ -50,8 +51,9 @@ struct GoodnessOfFit {
   double ad = 0, ad_p_value = 0;
   int bootstrap_samples = 0;
   int bootstrap_failures = 0;  // bootstrap samples whose refit failed (left out of the p-values)
-  AlternativeFit gamma_aic, exponential, lognormal;
+  AlternativeFit gamma_aic, exponential, lognormal;  // an alternative that could not be fitted has aic NaN
   std::string best_by_aic;
+  std::vector<std::string> notes;  // alternatives not fitted, and why (they never fail the goodness of fit)
 };
 
 // u_sorted: F(y_i) of the observed (uncensored) values in increasing order; n_censored values lie

@@ -18,6 +18,7 @@
 // value the deterministic theory would infer; the stochastic mu_m is larger, see friction.hpp).
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "janssen/estimation/data.hpp"
 
@@ -64,5 +65,17 @@ double janssen_mean_dalpha(double alpha, double x);
 // GSL errors come back as status codes; do not run it concurrently with code that relies on the handler.
 JanssenFit fit_janssen(const CrossSections& sections, const JanssenFitOptions& options = {},
                        const std::function<double(double)>& weight = {});
+
+// Block deletion for the joint jackknife (procedure.hpp). Under the model S is Markov with
+//   E[S(x_j) | S(x_{j-1})] = S(x_{j-1}) e^{-dx/alpha} + alpha (1 - e^{-dx/alpha}),   dx = x_j - x_{j-1},
+// so the innovations eps_j = S_j - E[S_j | S_{j-1}] (at the fitted alpha; x_{-1} = 0, S_{-1} = 0) are
+// uncorrelated and S_i - m(x_i) = sum_{j <= i} e^{-(x_i - x_j)/alpha} eps_j. The section profile
+// without block b is S_i - sum_{j <= i, block(j) = b} e^{-(x_i - x_j)/alpha} eps_j (block(j) the block
+// of (x_{j-1} + x_j)/2); result[b] is alpha refitted to it with the same options and weights.
+// Throws as fit_janssen.
+std::vector<double> janssen_fit_block_refits(const CrossSections& sections, const JanssenFit& fit,
+                                             const JanssenFitOptions& options,
+                                             const std::function<double(double)>& weight,
+                                             const std::function<int(double)>& block_of, int blocks);
 
 }  // namespace janssen::estimation

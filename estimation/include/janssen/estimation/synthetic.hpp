@@ -15,6 +15,9 @@
 // so the mean of the two walls' shear forces balances the slice exactly: Y Sbar_i d/d = S_i + d - S_{i+1}.
 // Cross-sections report S at every multiple of section_spacing (S(0) = 0 included).
 // K and G are independent here; the procedure uses only their marginal laws.
+// top_ramp > 0 adds a hydrostatic top layer: G (and the wall shear) is multiplied by
+// min(1, x / top_ramp), so S(x) follows S = x at the top and the walls carry nothing there, as in
+// the DEM fillings.
 #include <cstdint>
 
 #include "janssen/estimation/data.hpp"
@@ -31,9 +34,11 @@ struct SyntheticSiloOptions {
   double cell = 0.01;             // cell length d; must divide section_spacing
   double section_spacing = 0.05;
   std::uint64_t seed = 1;         // seed of the std::mt19937_64 used for this one silo
+  double top_ramp = 0;            // width of the hydrostatic top ramp (0: none)
 
   // Throws std::invalid_argument naming the field: parameters finite > 0, cell <= section_spacing
-  // <= depth / 10, section_spacing an integer multiple of cell (to 1e-9).
+  // <= depth / 10, section_spacing an integer multiple of cell (to 1e-9),
+  // top_ramp finite >= 0.
   void validate() const;
 };
 

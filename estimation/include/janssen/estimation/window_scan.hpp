@@ -22,6 +22,7 @@
 // recomputed with each block left out. The jackknife runs on the log of each quantity (all are
 // positive with right-skewed sampling laws); se = value x jackknife se of the log, and the interval
 // is value x exp(-/+ t se_log) with the Student-t quantile t at B - 1 degrees of freedom.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -49,9 +50,12 @@ struct ScanOptions {
   // Plateau range [plateau_lo, plateau_hi]: 0.3 to 0.7, where the paper found kappa_K(h), I_K(h) level.
   double plateau_lo = 0.3;
   double plateau_hi = 0.7;
-  // Jackknife blocks B. 20: blocks long against the windows (the depth range / 20 is several h) and
-  // enough blocks that the t quantile (2.09 at 19 degrees of freedom) is close to the normal one.
-  int jackknife_blocks = 20;
+  // Jackknife blocks B. 0 (default): automatic, B = floor(depth range / h_block) clamped to [3, 20],
+  // h_block the longest plateau h, so that every block holds at least one window of every plateau h
+  // (shorter blocks leave the jackknife with fewer effective degrees of freedom than B - 1: at depth
+  // 5 R a fixed B = 20 covered 83% for kappa_K, docs/estimation.md), and at most 20 blocks, long
+  // against the windows. A fixed B >= 3 is used as given.
+  int jackknife_blocks = 0;
   // Depth range of the windows (negative: first / last cross-section), see MovingAverageOptions.
   double x_begin = -1.0;
   double x_end = -1.0;
@@ -59,7 +63,7 @@ struct ScanOptions {
   FrictionRatioMethod friction_ratio = FrictionRatioMethod::automatic;
 
   // Throws std::invalid_argument naming the field: h_grid non-empty, finite > 0, strictly increasing;
-  // 0 < plateau_lo <= plateau_hi with at least one grid point in the range; jackknife_blocks >= 3.
+  // 0 < plateau_lo <= plateau_hi with at least one grid point in the range; jackknife_blocks 0 or >= 3.
   void validate() const;
 };
 
@@ -78,11 +82,18 @@ struct ScanRow {
 struct Plateau {
   double h_lo = 0, h_hi = 0;
   std::vector<double> h_used;    // grid points averaged
-  int blocks = 0;
+  int blocks = 0;                // B used
+  double block_x0 = 0, block_x1 = 0;  // the blocks cut [block_x0, block_x1] into B equal parts
+  // log (kappa_K, I_K, mu_I) of the plateau average without block b, b = 0 ... B-1 (for joint
+  // covariances with other statistics of the same blocks, procedure.hpp).
+  std::vector<std::array<double, 3>> replicate_logs;
   Estimate kappa_K, I_K, mu_I;   // log-scale t_{B-1} intervals
   FrictionRatioMethod mu_I_method = FrictionRatioMethod::sd_ratio;
   double cov[3][3] = {};         // covariance of (kappa_K, I_K, mu_I): v_i v_j x jackknife cov of the logs
 };
+
+// The block holding depth x: floor((x - block_x0) / (block_x1 - block_x0) B), clamped to [0, B - 1].
+int jackknife_block(const Plateau& p, double x);
 
 // One row per grid point. A failing MLE marks its row (ok = false) instead of throwing.
 // Throws std::invalid_argument for invalid data or options.
