@@ -110,10 +110,10 @@ FitVerdict janssen_fit_verdict(const CrossSections& sections, const JanssenFit& 
   v.bootstrap_samples = used;
   v.tested = used > 0;
   v.p_value = (1.0 + ge) / (1.0 + used);
-  v.verdict = !v.tested ? "not tested" : v.p_value < options.level ? "rejected" : "consistent";
+  v.verdict = !v.tested ? "not tested" : v.p_value <= options.level ? "rejected" : "consistent";
   if (v.verdict == "rejected")
     v.reason = "the whitened innovations of S(x) drift (cusum T = " + check::format_value(v.statistic) +
-               ", bootstrap p = " + check::format_value(v.p_value) + " < " + check::format_value(options.level) +
+               ", bootstrap p = " + check::format_value(v.p_value) + " <= " + check::format_value(options.level) +
                "): the Janssen mean curve does not describe this profile";
   return v;
 }

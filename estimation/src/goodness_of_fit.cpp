@@ -133,10 +133,13 @@ AlternativeFit fit_lognormal(const std::vector<double>& values, double d) {
     };
     const auto outer =
         boost::math::tools::brent_find_minima([&](double t) { return inner(t).second; }, std::log(s0) - 3, std::log(s0) + 3, 40);
+    const auto in = inner(outer.first);
+    const bool edge = std::abs(outer.first - std::log(s0)) > 3 - 1e-3 || std::abs(in.first - m0) > 10 * s0 * (1 - 1e-4);
+    if (!std::isfinite(outer.second) || edge)
+      throw EstimationError("lognormal_no_maximum", std::string(fn) + ": the censored lognormal likelihood has no maximum within " +
+                                                        "log sigma = log sigma0 +- 3, m = m0 +- 10 sigma0 of the observed values' fit");
     sg = std::exp(outer.first);
-    m = inner(outer.first).first;
-    if (!std::isfinite(outer.second))
-      throw EstimationError("lognormal_no_maximum", std::string(fn) + ": the censored lognormal likelihood is not finite near the data's fit");
+    m = in.first;
   }
   AlternativeFit f;
   f.law = "lognormal";

@@ -10,4 +10,5 @@ janssen_add_catch_test(test_estimation
     test_predictions.cpp
     test_procedure.cpp
     test_ensemble.cpp
+    test_fit_verdict.cpp
   LIBS janssen::estimation LABELS estimation)

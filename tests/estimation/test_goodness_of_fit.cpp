@@ -63,3 +63,36 @@ TEST_CASE("goodness of fit: zeros are censored in the statistics and the alterna
   o.bootstrap_samples = 5;
   CHECK_THROWS_WITH(o.validate(), Catch::Contains("bootstrap_samples"));
 }
+
+TEST_CASE("lognormal alternative: the censored fit is a maximum of the likelihood even with many zeros",
+          "[estimation]") {
+  // Gamma(0.4) values with 40% set to 0 (censored at the smallest positive value): the fitted
+  // (m, sigma) must beat every neighbour at +-1e-3 in m and in log sigma (a maximum, to the
+  // search's tolerance of about 1e-6 in the log-likelihood per value).
+  std::mt19937_64 rng(4242);
+  std::gamma_distribution<double> g(0.4, 1.0);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> v;
+  for (int i = 0; i < 60; ++i) v.push_back(u(rng) < 0.4 ? 0.0 : g(rng));
+  double d = 1e300;
+  for (double y : v)
+    if (y > 0) d = std::min(d, y);
+  const AlternativeFit f = fit_lognormal(v, d);
+  REQUIRE(std::isfinite(f.log_likelihood));
+  auto loglik = [&](double m, double sg) {
+    double l = 0;
+    for (double y : v) {
+      if (y < d) {
+        l += std::log(0.5 * std::erfc(-(std::log(d) - m) / sg / std::sqrt(2.0)));
+      } else {
+        const double z = (std::log(y) - m) / sg;
+        l += -std::log(y) - std::log(sg) - 0.9189385332046728 - 0.5 * z * z;
+      }
+    }
+    return l;
+  };
+  CHECK(loglik(f.parameter1, f.parameter2) == Approx(f.log_likelihood).epsilon(1e-12));
+  for (double dm : {-1e-3, 1e-3}) CHECK(loglik(f.parameter1 + dm, f.parameter2) <= f.log_likelihood + 1e-6 * v.size());
+  for (double ds : {-1e-3, 1e-3})
+    CHECK(loglik(f.parameter1, f.parameter2 * std::exp(ds)) <= f.log_likelihood + 1e-6 * v.size());
+}

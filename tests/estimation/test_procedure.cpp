@@ -104,3 +104,57 @@ TEST_CASE("estimate: invalid options throw std::invalid_argument naming the fiel
   o.scan.plateau_hi = 3.0;
   CHECK_THROWS_WITH(estimate(silo().wall, silo().sections, o), Catch::Contains("plateau"));
 }
+
+TEST_CASE("estimate: I_K_grain and intensity_grain are I_K and I times R / sqrt(a b)", "[estimation]") {
+  Options o;
+  o.gof_h = {};
+  o.verdict.bootstrap_samples = 0;
+  o.grain_scale = 20.0;  // e.g. R = 0.2 m, a b = 1e-4 m^2
+  const Summary s = estimate(silo().wall, silo().sections, o);
+  REQUIRE(s.have_grain);
+  CHECK(s.I_K_grain.value == s.I_K.value * 20.0);
+  CHECK(s.I_K_grain.se == s.I_K.se * 20.0);
+  CHECK(s.I_K_grain.lower == s.I_K.lower * 20.0);
+  CHECK(s.I_K_grain.upper == s.I_K.upper * 20.0);
+  CHECK(s.intensity_grain.value == s.intensity.value * 20.0);
+  o.grain_scale = 0;
+  CHECK_FALSE(estimate(silo().wall, silo().sections, o).have_grain);
+  o.grain_scale = -1;
+  CHECK_THROWS_WITH(estimate(silo().wall, silo().sections, o), Catch::Contains("grain_scale"));
+}
+
+TEST_CASE("estimate: with a hydrostatic top ramp mu_I stays unbiased within 3 SE once the top layer is left out",
+          "[estimation][statistical]") {
+  // 40 silos (depth 20 R) whose walls carry nothing at the top: G ramps from 0 to its law over the
+  // top 1 R. With the default top layer (1 R) left out, the mean of the 40 mu_I estimates lies
+  // within 3 standard errors of the mean (sd / sqrt(40)) of the truth 0.425 (the run with the
+  // ramp scanned too, top_layer = 0, is printed for comparison: in these silos the 1 R ramp moves
+  // mu_I by less than its SE).
+  Options o;
+  o.gof_h = {};
+  o.prediction_points = 2;
+  o.verdict.bootstrap_samples = 0;
+  Options from_top = o;
+  from_top.top_layer = 0;
+  std::vector<double> mu, mu_top;
+  for (std::uint64_t seed = 900; seed < 940; ++seed) {
+    SyntheticSiloOptions so;
+    so.seed = seed;
+    so.depth = 20;
+    so.top_ramp = 1.0;
+    const SyntheticSilo s = synthetic_silo(so);
+    mu.push_back(estimate(s.wall, s.sections, o).mu_I.value);
+    mu_top.push_back(estimate(s.wall, s.sections, from_top).mu_I.value);
+  }
+  auto mean_se = [](const std::vector<double>& v) {
+    double m = 0, s2 = 0;
+    for (double x : v) m += x;
+    m /= v.size();
+    for (double x : v) s2 += (x - m) * (x - m);
+    return std::make_pair(m, std::sqrt(s2 / (v.size() - 1) / v.size()));
+  };
+  const auto [m, se] = mean_se(mu);
+  const auto [mt, set] = mean_se(mu_top);
+  INFO("mu_I below the top layer " << m << " +- " << se << ", from the top " << mt << " +- " << set);
+  CHECK(std::abs(m - 0.425) < 3 * se);
+}

@@ -13,7 +13,10 @@
 // innovations skewed, is calibrated by a parametric bootstrap: B profiles S* simulated from the
 // fitted model at the data's depths (exact cell update of synthetic.hpp, cells <= `cell`), alpha
 // refitted to each, T* with the refitted alpha; p = (1 + #{T* >= T}) / (B + 1), uniform under the
-// model (tested). Verdict "rejected" when p < level.
+// model (tested). Verdict "rejected" when p <= level (false-alarm rate level when (B + 1) level is
+// an integer). Power, measured on silos drawn from the model with c x added to S (6 seeds, B = 99):
+// c = 0.3 per R is rejected in every silo at depths 12 and 20 R, c = 0.1 in 2 of 6 at 12 R; a
+// small trend is mimicked by a larger alpha (docs/estimation.md).
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,9 +28,9 @@
 namespace janssen::estimation {
 
 struct FitVerdictOptions {
-  int bootstrap_samples = 99;      // B; 0: no verdict (not tested)
+  int bootstrap_samples = 199;     // B; 0: no verdict (not tested); p-values in steps of 1 / (B + 1)
   std::uint64_t seed = 20260614;   // seed of the bootstrap's std::mt19937_64
-  double level = 0.01;             // rejected when p < level
+  double level = 0.01;             // rejected when p <= level
   double cell = 0.01;              // cell length of the simulated profiles (units of R)
   // Throws std::invalid_argument naming the field: bootstrap_samples 0 or >= 19, level in (0, 1),
   // cell finite > 0.
