@@ -21,7 +21,7 @@ target_include_directories(janssen_estimation PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(janssen_estimation
   PUBLIC janssen::core
-  PRIVATE Boost::headers GSL::gsl Eigen3::Eigen fmt::fmt)
+  PRIVATE Boost::headers GSL::gsl Eigen3::Eigen)
 janssen_warnings(janssen_estimation)
 install(TARGETS janssen_estimation EXPORT JanssenTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

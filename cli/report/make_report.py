@@ -252,7 +252,7 @@ def make_figures(d, est, fill):
         mx = column(pred, "KS_x") if key == "KS" else px
         mean = column(pred, key + "_mean")
         ax.plot(mx, mean, color="C3", label="model mean")
-        if key + "_sd" in pred[0]:
+        if pred and key + "_sd" in pred[0]:
             sd = column(pred, key + "_sd")
             ax.plot(mx, [m + s for m, s in zip(mean, sd)], "--", color="C3", label="mean +- sd")
             ax.plot(mx, [m - s for m, s in zip(mean, sd)], "--", color="C3")

@@ -213,6 +213,10 @@ double json_number(const nlohmann::json& j, const std::string& key, const fs::pa
 void write_predictions(const fs::path& dir) {
   const fs::path path = dir / "estimates.json";
   const nlohmann::json est = read_json(path);
+  if (est.contains("mu_m_undefined")) {  // a runaway Janssen fit: no model to predict from
+    write_text(dir / "predictions.csv", [&](std::ostream& os) { os << "x,S_mean,S_sd,KS_x,KS_mean,KS_sd,K_mean,K_sd,mu_mean\n"; });
+    return;
+  }
   const double kappa_K = json_number(est, "kappa_K", path), I_K = json_number(est, "I_K", path);
   const double mu_m = json_number(est, "mu_m", path), mu_I = json_number(est, "mu_I", path);
   estimation::WallContacts wall;
@@ -335,6 +339,7 @@ void run_scene_list(const PipelineArgs& args, const std::vector<std::string>& sc
         if (std::abs(row.e - e) < 5e-3) paper = row;
       auto ours = [&](const char* key) {
         const std::string se = std::string(key) + "_se";
+        if (est.contains(std::string(key) + "_undefined")) return std::string("undefined (runaway fit)");
         return cell(json_number(est, key, est_path),
                     est.contains(se) && est[se].is_number() ? est[se].get<double>() : na);
       };

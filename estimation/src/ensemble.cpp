@@ -7,7 +7,7 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
-#include <fmt/format.h>
+#include <cstdio>
 
 #include "janssen/check.hpp"
 
@@ -183,8 +183,12 @@ std::string window_functions(EnsembleAnalysis& a, const std::vector<EnsembleMemb
   EnsembleWindows& w = a.windows;
   w.h = opt.h;
   std::string note;
-  if (!(a.x_hi - a.x_lo >= opt.h))
-    return fmt::format("no K S and K functions: common depth range [{:.3g}, {:.3g}] shorter than h = {}", a.x_lo, a.x_hi, opt.h);
+  if (!(a.x_hi - a.x_lo >= opt.h)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "no K S and K functions: common depth range [%.3g, %.3g] shorter than h = %g", a.x_lo,
+                  a.x_hi, opt.h);
+    return buf;
+  }
   MovingAverageOptions mo;
   mo.x_begin = a.x_lo;
   mo.x_end = a.x_hi;

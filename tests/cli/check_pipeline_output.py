@@ -33,6 +33,8 @@ def main():
     for k in KEYS:
         for key in (k, k + "_se"):
             v = est.get(key)
+            if v is None and est.get(k + "_undefined"):
+                continue  # a runaway Janssen fit: undefined, with the reason
             if not isinstance(v, (int, float)) or not math.isfinite(v):
                 failures.append(f"estimates.json: {key} = {v!r}, expected a finite number")
     report = open(os.path.join(d, "report.md")).read()

@@ -231,7 +231,9 @@ int main(int argc, char** argv) {
   truth.depth = depth;
   if (!export_dir.empty()) return export_csv(export_dir, truth, seed);
   Options options;
-  options.gof_h = {};  // goodness of fit is not part of this validation
+  options.gof_h = {};                    // goodness of fit is not part of this validation,
+  options.verdict.bootstrap_samples = 0;  // nor the fit verdict (tested in tests/estimation)
+  options.top_layer = 0;                  // synthetic silos have no hydrostatic top layer
   if (mu_I_method == "sd") options.scan.friction_ratio = FrictionRatioMethod::sd_ratio;
   if (mu_I_method == "mle") options.scan.friction_ratio = FrictionRatioMethod::gamma_intensities;
   options.prediction_points = 2;
