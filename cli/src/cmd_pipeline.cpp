@@ -213,6 +213,10 @@ double json_number(const nlohmann::json& j, const std::string& key, const fs::pa
 void write_predictions(const fs::path& dir) {
   const fs::path path = dir / "estimates.json";
   const nlohmann::json est = read_json(path);
+  if (est.contains("mu_m_undefined")) {  // a runaway Janssen fit: no model to predict from
+    write_text(dir / "predictions.csv", [&](std::ostream& os) { os << "x,S_mean,S_sd,KS_x,KS_mean,KS_sd,K_mean,K_sd,mu_mean\n"; });
+    return;
+  }
   const double kappa_K = json_number(est, "kappa_K", path), I_K = json_number(est, "I_K", path);
   const double mu_m = json_number(est, "mu_m", path), mu_I = json_number(est, "mu_I", path);
   estimation::WallContacts wall;
@@ -276,10 +280,13 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
 
   // mu_I by the estimate command's automatic choice: the gamma-intensity ratio when every wall shear
   // is >= 0, else the paper's sd ratio (a DEM wall can pull the material down locally).
-  stages.run("estimate", Fingerprint().add(version).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
+  // R and a b for the width-free intensities I_K_grain = I_K R / sqrt(a b).
+  const std::string R = format_double(scene.fill.half_width), ab = format_double(scene.fill.ab_product);
+  stages.run("estimate", Fingerprint().add(version).add(R).add(ab).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
              {estimates, dir / "windows.csv", dir / "curves.csv"}, [&] {
                run_child({exe, "estimate", "--wall-csv", (dir / "wall.csv").string(), "--section-csv",
-                          (dir / "section.csv").string(), "--json", estimates.string(), "--force"});
+                          (dir / "section.csv").string(), "--half-width", R, "--ab", ab, "--json", estimates.string(),
+                          "--force"});
                export_moving_averages(dir);
              });
 
@@ -338,6 +345,7 @@ void run_scene_list(const PipelineArgs& args, const std::vector<std::string>& sc
         if (std::abs(row.e - e) < 5e-3) paper = row;
       auto ours = [&](const char* key) {
         const std::string se = std::string(key) + "_se";
+        if (est.contains(std::string(key) + "_undefined")) return std::string("undefined (runaway fit)");
         return cell(json_number(est, key, est_path),
                     est.contains(se) && est[se].is_number() ? est[se].get<double>() : na);
       };
