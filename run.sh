@@ -49,7 +49,7 @@ case "$cmd" in
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE long "$@"
     ;;
   validate)
-    install_packages "${PACKAGES[@]}"
+    install_packages "${PACKAGES[@]}" lammps  # lammps: the LAMMPS cross-check (validation/peers/lammps/)
     configure_and_build -DJANSSEN_LONG_TESTS=ON
     ctest --test-dir "$BUILD_DIR" --output-on-failure -L long "$@"
     ;;

@@ -64,3 +64,11 @@ if(JANSSEN_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(ensemble_mpi_two_ranks_match_the_local_run PROPERTIES LABELS "validation;ensemble;mpi" TIMEOUT 300
     FIXTURES_REQUIRED ensemble_tiny)
 endif()
+
+# The shipped LAMMPS deck (validation/peers/lammps/) on a 40-disk silo, imported, measured and
+# estimated; skipped with a message when lmp is not installed (./run.sh validate installs lammps).
+add_test(NAME lammps_deck_silo_imports_with_a_static_balance_below_1e-3_W
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_lammps_import.py $<TARGET_FILE:janssen_cli_main>
+    ${PROJECT_SOURCE_DIR}/validation/peers/lammps ${CMAKE_CURRENT_BINARY_DIR}/lammps_import)
+set_tests_properties(lammps_deck_silo_imports_with_a_static_balance_below_1e-3_W PROPERTIES
+  LABELS "validation;lammps" TIMEOUT 900 SKIP_RETURN_CODE 77)
