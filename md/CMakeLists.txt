@@ -8,8 +8,8 @@ add_library(janssen_md
 add_library(janssen::md ALIAS janssen_md)
 # silo: the filling protocol, measurements and HDF5 state files (issue 6)
 target_sources(janssen_md PRIVATE src/silo_fill.cpp src/measure.cpp src/state_io.cpp src/h5.cpp)
-# other codes' fillings: a State from their contact forces (issue 20)
-target_sources(janssen_md PRIVATE src/contact_import.cpp)
+# other codes' fillings (a State from their contact forces) and crystallisation (psi6) (issue 20)
+target_sources(janssen_md PRIVATE src/crystallinity.cpp src/contact_import.cpp)
 set_target_properties(janssen_md PROPERTIES EXPORT_NAME md OUTPUT_NAME janssen_md)
 target_include_directories(janssen_md PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

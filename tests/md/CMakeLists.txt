@@ -10,3 +10,4 @@ janssen_add_catch_test(test_silo_state_io SOURCES test_silo_state_io.cpp LIBS ja
 janssen_add_catch_test(test_silo_fill SOURCES test_silo_fill.cpp LIBS janssen::md LABELS md)
 janssen_add_catch_test(test_md_sleep SOURCES test_md_sleep.cpp LIBS janssen::md janssen_random123 LABELS md)
 janssen_add_catch_test(test_md_wall_shear SOURCES test_md_wall_shear.cpp LIBS janssen::md LABELS md)
+janssen_add_catch_test(test_crystallinity SOURCES test_crystallinity.cpp LIBS janssen::md LABELS md)
