@@ -51,9 +51,9 @@ if(JANSSEN_HAVE_MPI)
   set_source_files_properties(src/ensemble_mpi.cpp PROPERTIES COMPILE_DEFINITIONS JANSSEN_HAVE_MPI=1)
   target_link_libraries(janssen_cli PRIVATE MPI::MPI_C)
 endif()
-# `janssen import-lammps`, `janssen structure` (issue 20)
+# `janssen import-lammps`, `janssen export`, `janssen structure` (issue 20)
 target_sources(janssen_cli PRIVATE
-  src/cmd_import_lammps.cpp src/lammps_dump.cpp src/cmd_structure.cpp
+  src/cmd_import_lammps.cpp src/lammps_dump.cpp src/cmd_export.cpp src/cmd_structure.cpp
 )
 install(PROGRAMS report/ensemble_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/janssen)
 target_compile_definitions(janssen_cli PRIVATE JANSSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,6 +14,7 @@ void register_estimate(CLI::App& app);     // janssen estimate (cmd_estimate.cpp
 void add_pipeline_command(CLI::App& app);  // janssen pipeline (cmd_pipeline.cpp)
 void register_ensemble(CLI::App& app);     // janssen ensemble (cmd_ensemble.cpp)
 void register_import_lammps(CLI::App& app); // janssen import-lammps (cmd_import_lammps.cpp)
+void register_export(CLI::App& app);       // janssen export (cmd_export.cpp)
 void register_structure(CLI::App& app);    // janssen structure (cmd_structure.cpp)
 
 }  // namespace janssen::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   janssen::cli::register_estimate(app);
   janssen::cli::register_ensemble(app);
   janssen::cli::register_import_lammps(app);
+  janssen::cli::register_export(app);
   janssen::cli::register_structure(app);
   try {
     app.parse(argc, argv);

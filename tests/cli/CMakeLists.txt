@@ -65,6 +65,15 @@ if(JANSSEN_HAVE_MPI AND MPIEXEC_EXECUTABLE)
     FIXTURES_REQUIRED ensemble_tiny)
 endif()
 
+# `janssen export` (issue 20): the tiny filling as .vtp, extended XYZ and LAMMPS dump, each read back;
+# a disk filling round-tripped through LAMMPS dumps and `janssen import-lammps`.
+add_test(NAME export_formats_read_back_and_a_disk_dump_round_trip
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_export.py $<TARGET_FILE:janssen_cli_main>
+    ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny/filling.h5 ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny-disks.toml
+    ${CMAKE_CURRENT_BINARY_DIR}/export)
+set_tests_properties(export_formats_read_back_and_a_disk_dump_round_trip PROPERTIES LABELS "validation;export" TIMEOUT 300
+  FIXTURES_REQUIRED pipeline_tiny)
+
 # The shipped LAMMPS deck (validation/peers/lammps/) on a 40-disk silo, imported, measured and
 # estimated; skipped with a message when lmp is not installed (./run.sh validate installs lammps).
 add_test(NAME lammps_deck_silo_imports_with_a_static_balance_below_1e-3_W
