@@ -9,6 +9,8 @@ add_library(janssen_md
   src/forces.cpp
   src/activity.cpp
   src/integrate.cpp
+  src/crystallinity.cpp
+  src/contact_import.cpp
 )
 add_library(janssen::md ALIAS janssen_md)
 set_target_properties(janssen_md PROPERTIES EXPORT_NAME md OUTPUT_NAME janssen_md)
