@@ -40,6 +40,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenes.hpp C
 target_sources(janssen_cli PRIVATE
   src/cmd_pipeline.cpp
   src/pipeline_stages.cpp
+  src/stages.cpp
 )
 target_link_libraries(janssen_cli PRIVATE nlohmann_json::nlohmann_json)
 # `janssen ensemble` (the project's only MPI code is ensemble_mpi.cpp)

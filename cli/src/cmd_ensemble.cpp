@@ -1,5 +1,5 @@
-// `janssen ensemble --scene NAME|file.toml --realizations R --out DIR [--jobs J] [--threads T]
-//                   [--checkpoint-every S] [--force]`
+// `janssen ensemble --scene NAME|file.toml --realizations R --out DIR [--set KEY=VALUE ...] [--jobs J]
+//                   [--threads T] [--checkpoint-every S] [--force]`
 // R independent fillings of one scene (seeds in ensemble.hpp), J at a time, each through the
 // resumable fill -> measure -> estimate stages in DIR/realizations/rNNNN/; then the pooled
 // estimation (ensemble_analysis.hpp) and DIR/ensemble.md with figures. Under `mpirun -np P` the
@@ -42,6 +42,7 @@ namespace fs = std::filesystem;
 
 struct EnsembleArgs {
   std::string scene, out;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   int realizations = 0;
   int jobs = 1;
   int threads = 1;
@@ -123,7 +124,8 @@ void write_timings(const fs::path& out, const EnsembleArgs& a, int ranks, double
 
 void run_ensemble(const EnsembleArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Scene base = load_scene(a.scene);
+  const std::vector<SceneOverride> overrides = parse_overrides(a.sets);
+  const Scene base = load_scene(a.scene, overrides);
   MpiSession mpi(mpi_wanted());
   const fs::path out(a.out);
   std::string mkdir_error;
@@ -168,6 +170,7 @@ void run_ensemble(const EnsembleArgs& a) {
                                          total_failed));
   std::string command = "janssen ensemble --scene " + a.scene + " --realizations " + std::to_string(a.realizations) +
                         " --out " + a.out + " --jobs " + std::to_string(a.jobs);
+  if (!overrides.empty()) command += " " + overrides_text(overrides);
   if (a.threads != 1) command += " --threads " + std::to_string(a.threads);
   if (mpi.size() > 1) command = fmt::format("mpirun -np {} ", mpi.size()) + command;
   const EnsembleAnalysisOptions analysis;
@@ -205,6 +208,8 @@ void register_ensemble(CLI::App& app) {
   cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", args->force, "redo every realization even when it is up to date");
+  cmd->add_option("--set", args->sets,
+                  "KEY=VALUE: override a scene key by its dotted TOML path (repeatable; checked as a scene file is)");
   cmd->callback([args] { run_ensemble(*args); });
 }
 

@@ -1,5 +1,5 @@
-// `janssen fill --scene NAME|file.toml --out filling.h5 [--threads T] [--checkpoint-every SECONDS]
-//               [--resume] [--force]`
+// `janssen fill --scene NAME|file.toml --out filling.h5 [--set KEY=VALUE ...] [--threads T]
+//               [--checkpoint-every SECONDS] [--resume] [--force]`
 // Runs the drip filling of a scene. While running, checkpoints go to <out>.checkpoint (atomic
 // write + rename) every --checkpoint-every wall seconds and on SIGINT/SIGTERM; --resume continues
 // from that checkpoint. The complete filling is written to <out> at the end and the checkpoint removed.
@@ -11,6 +11,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -37,6 +38,7 @@ std::string eta_text(double seconds) {
 
 struct FillArgs {
   std::string scene, out;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   int threads = 1;
   double checkpoint_every = -1;  // < 0: the scene's output.checkpoint_every
   bool resume = false, force = false;
@@ -44,7 +46,7 @@ struct FillArgs {
 
 void run_fill(const FillArgs& args, const std::string& command_line) {
   namespace fs = std::filesystem;
-  const Scene scene = load_scene(args.scene);
+  const Scene scene = load_scene(args.scene, parse_overrides(args.sets));
   const std::string checkpoint = args.out + ".checkpoint";
   std::error_code ec;
   if (fs::exists(args.out, ec) && !args.force)
@@ -169,9 +171,13 @@ void register_fill(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--resume", args->resume, "continue from <out>.checkpoint");
   cmd->add_flag("--force", args->force, "overwrite an existing output (and ignore an old checkpoint)");
+  cmd->add_option("--set", args->sets,
+                  "KEY=VALUE: override a scene key by its dotted TOML path (e.g. engine.integrator=explicit_euler; "
+                  "repeatable; checked as a scene file is; the effective scene is stored in the output)");
   cmd->callback([args] {
     const FillArgs& a = *args;
     std::string line = "janssen fill --scene " + a.scene + " --out " + a.out + " --threads " + std::to_string(a.threads);
+    for (const auto& o : parse_overrides(a.sets)) line += " --set " + o.text();
     if (a.checkpoint_every >= 0) line += " --checkpoint-every " + format_double(a.checkpoint_every);
     if (a.resume) line += " --resume";
     if (a.force) line += " --force";

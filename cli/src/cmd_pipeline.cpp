@@ -4,10 +4,6 @@
 // contents) matches the record in DIR/stages.json. The fill and measure stages run this program's own
 // `janssen fill` and `janssen measure` subcommands as child processes (so an interrupted fill resumes
 // from its checkpoint with `--resume`); the other stages run in process.
-#include <sys/wait.h>
-#include <spawn.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -36,8 +32,7 @@
 #include "janssen_version.hpp"
 #include "pipeline_stages.hpp"
 #include "scene.hpp"
-
-extern char** environ;
+#include "stages.hpp"
 
 namespace janssen::cli {
 
@@ -47,46 +42,11 @@ namespace fs = std::filesystem;
 
 struct PipelineArgs {
   std::string scene, out;
+  std::vector<std::string> sets;  // --set KEY=VALUE
   int threads = 1;
   bool force = false;
   double checkpoint_every = 30;
 };
-
-// The running executable (for child stages).
-std::string self_executable() {
-  std::error_code ec;
-  const auto p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot locate the janssen executable (/proc/self/exe): " + ec.message());
-  return p.string();
-}
-
-std::string shell_quote(const std::string& s) {
-  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,") == std::string::npos)
-    return s;
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs argv as a child process with inherited stdio; throws if it fails.
-void run_child(const std::vector<std::string>& argv) {
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, cargv.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + argv[0]);
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("waiting for " + argv[0] + " failed");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string cmd;
-    for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + shell_quote(a);
-    throw std::runtime_error("stage command failed (" +
-                             (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
-                                                : "signal " + std::to_string(WTERMSIG(status))) +
-                             "): " + cmd);
-  }
-}
 
 void write_text(const fs::path& path, const std::function<void(std::ostream&)>& body) {
   write_file_atomically(path, true, body);
@@ -142,6 +102,7 @@ void export_filling(const fs::path& dir, const Scene& scene, const std::string& 
   j["program_version"] = rec.provenance.program_version;
   j["created_utc"] = rec.provenance.created_utc;
   j["command"] = command;
+  j["scene_text"] = rec.scene_text;  // the effective scene (after --set), as stored in filling.h5
   j["provenance_keys"] = {"scene", "description", "program_version", "created_utc", "seed", "threads",
                           "fill_wall_time_s", "simulated_time_s", "relaxed", "command"};
   write_text(dir / "filling.json", [&](std::ostream& os) { os << j.dump(2) << "\n"; });
@@ -207,80 +168,65 @@ double json_number(const nlohmann::json& j, const std::string& key, const fs::pa
   return j[key].get<double>();
 }
 
-// The model's mean and mean +- sd functions from the four estimates (paper Figs 4-7) on 200 depths
-// spanning the sections, by estimation::predict (formulas in predictions.hpp). KS_x is the centre
-// of the window [x, x + h) of the normal-stress prediction, to plot beside curves.csv.
+// The model's mean and mean +- sd functions at the four estimates (paper Figs 4-7): the
+// estimation's own predictions (estimation::Summary::predictions, in estimates.json: 200 depths up
+// to the deepest section less h, by estimation::predict, formulas in predictions.hpp). KS_x is the
+// centre of the window [x, x + h) of the normal-stress prediction, to plot beside curves.csv.
 void write_predictions(const fs::path& dir) {
   const fs::path path = dir / "estimates.json";
   const nlohmann::json est = read_json(path);
-  const double kappa_K = json_number(est, "kappa_K", path), I_K = json_number(est, "I_K", path);
-  const double mu_m = json_number(est, "mu_m", path), mu_I = json_number(est, "mu_I", path);
-  estimation::WallContacts wall;
-  estimation::CrossSections sections;
-  load_profiles(dir, wall, sections);
-  const double x_max = sections.x.back(), h = 0.5;
-  std::vector<double> x;
-  for (int i = 1; i <= 200; ++i) x.push_back(x_max * i / 200.0);
-  const estimation::Predictions pr = estimation::predict(kappa_K, I_K, mu_m, mu_I, x, h);
+  if (!est.contains("predictions") || !est["predictions"].is_object())
+    throw std::runtime_error(path.string() + ": key predictions is missing");
+  const nlohmann::json& p = est["predictions"];
+  const double h = json_number(p, "h", path);
+  std::vector<std::vector<double>> cols;
+  for (const char* key : {"x", "S_mean", "S_sd", "normal_mean", "normal_sd", "K_mean", "K_sd"}) {
+    if (!p.contains(key) || !p[key].is_array())
+      throw std::runtime_error(path.string() + ": key predictions." + key + " is missing or not an array");
+    std::vector<double> v;
+    for (const auto& x : p[key]) v.push_back(x.is_number() ? x.get<double>() : std::nan(""));
+    if (!cols.empty() && v.size() != cols[0].size())
+      throw std::runtime_error(path.string() + ": predictions." + key + " differs in length from predictions.x");
+    cols.push_back(std::move(v));
+  }
+  if (cols[0].empty())
+    throw std::runtime_error(path.string() + ": no predictions (the estimation gave no model parameters)");
+  const double mu_m = json_number(p, "mu_m", path);
   write_text(dir / "predictions.csv", [&](std::ostream& os) {
     os << "x,S_mean,S_sd,KS_x,KS_mean,KS_sd,K_mean,K_sd,mu_mean\n";
-    for (std::size_t i = 0; i < pr.x.size(); ++i)
-      os << format_double(pr.x[i]) << ',' << format_double(pr.S_mean[i]) << ',' << format_double(pr.S_sd[i]) << ','
-         << format_double(pr.x[i] + h / 2) << ',' << format_double(pr.normal_mean[i]) << ','
-         << format_double(pr.normal_sd[i]) << ',' << format_double(pr.K_mean[i]) << ',' << format_double(pr.K_sd[i])
-         << ',' << format_double(pr.mu_m) << '\n';
+    for (std::size_t i = 0; i < cols[0].size(); ++i)
+      os << format_double(cols[0][i]) << ',' << format_double(cols[1][i]) << ',' << format_double(cols[2][i]) << ','
+         << format_double(cols[0][i] + h / 2) << ',' << format_double(cols[3][i]) << ',' << format_double(cols[4][i])
+         << ',' << format_double(cols[5][i]) << ',' << format_double(cols[6][i]) << ',' << format_double(mu_m) << '\n';
   });
 }
 
 void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& scene_arg) {
-  const Scene scene = load_scene(scene_arg);
+  const std::vector<SceneOverride> overrides = parse_overrides(args.sets);
+  const Scene scene = load_scene(scene_arg, overrides);
   fs::create_directories(dir);
-  const std::string exe = self_executable();
   const std::string version = std::string("janssen ") + JANSSEN_VERSION;
   std::string command = "janssen pipeline --scene " + shell_quote(scene_arg) + " --out " + shell_quote(dir.string()) +
                         " --threads " + std::to_string(args.threads);
+  for (const auto& o : overrides) command += " --set " + shell_quote(o.text());
   StageRunner stages(dir, args.force, [&](const std::string& line) { std::cout << "[" << scene.name << "] " << line << "\n" << std::flush; });
   stages.set_command(command);
-  const fs::path filling = dir / "filling.h5", profiles = dir / "profiles.h5";
   const fs::path estimates = dir / "estimates.json";
+  InterruptGuard guard;  // a signal reaches the running stage (which checkpoints), then this run stops
 
-  // fill: the thread count changes only the rounding of the force sums, so it is not part of the
-  // fingerprint; an interrupted fill leaves DIR/filling.h5.checkpoint and is resumed from it.
-  stages.run("fill", Fingerprint().add(version).add(scene.text).hex(), {filling}, [&] {
-    const fs::path checkpoint = filling.string() + ".checkpoint";
-    bool resume = false;
-    if (fs::exists(checkpoint) && !args.force) {
-      try {
-        resume = md::read_filling(checkpoint.string()).scene_text == scene.text;
-      } catch (const std::exception&) {
-        resume = false;  // unreadable checkpoint: start over
-      }
-    }
-    if (resume) std::cout << "[" << scene.name << "] stage fill: resuming from " << checkpoint.string() << "\n";
-    std::vector<std::string> argv = {exe, "fill", "--scene", scene_arg, "--out", filling.string(), "--threads",
-                                     std::to_string(args.threads), "--checkpoint-every",
-                                     format_double(args.checkpoint_every), "--force"};
-    if (resume) argv.push_back("--resume");
-    run_child(argv);
-  });
-
-  stages.run("measure", Fingerprint().add(version).add_file(filling).hex(),
-             {profiles, dir / "wall.csv", dir / "section.csv", dir / "particles.csv", dir / "forces.csv",
-              dir / "filling.json"},
-             [&] {
-               run_child({exe, "measure", filling.string(), "--out", profiles.string(), "--csv-dir", dir.string(),
-                          "--force"});
-               export_filling(dir, scene, command);
-             });
-
-  // mu_I by the estimate command's automatic choice: the gamma-intensity ratio when every wall shear
-  // is >= 0, else the paper's sd ratio (a DEM wall can pull the material down locally).
-  stages.run("estimate", Fingerprint().add(version).add_file(dir / "wall.csv").add_file(dir / "section.csv").hex(),
-             {estimates, dir / "windows.csv", dir / "curves.csv"}, [&] {
-               run_child({exe, "estimate", "--wall-csv", (dir / "wall.csv").string(), "--section-csv",
-                          (dir / "section.csv").string(), "--json", estimates.string(), "--force"});
-               export_moving_averages(dir);
-             });
+  FillingStageOptions fo;
+  fo.dir = dir;
+  fo.scene_text = scene.text;
+  fo.scene_args = {"--scene", scene_arg};
+  for (const auto& o : overrides) fo.scene_args.insert(fo.scene_args.end(), {"--set", o.text()});
+  fo.threads = args.threads;
+  fo.checkpoint_every = args.checkpoint_every;
+  fo.force = args.force;
+  fo.measure_outputs = {dir / "particles.csv", dir / "forces.csv", dir / "filling.json"};
+  fo.after_measure = [&] { export_filling(dir, scene, command); };
+  fo.estimate_outputs = {dir / "windows.csv", dir / "curves.csv"};
+  fo.after_estimate = [&] { export_moving_averages(dir); };
+  run_filling_stages(stages, fo, [&](const std::string& line) { std::cout << "[" << scene.name << "] " << line << "\n"; });
 
   stages.run("predict", Fingerprint().add(version).add_file(estimates).add_file(dir / "section.csv").hex(),
              {dir / "predictions.csv"}, [&] { write_predictions(dir); });
@@ -290,6 +236,7 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
                  .add_file(dir / "predictions.csv").add_file(dir / "curves.csv").add_file(report_script()).hex(),
              {dir / "report.md", dir / "report.html"},
              [&] { run_child({"/usr/bin/python3", report_script().string(), dir.string()}); });
+  if (interrupted()) throw std::runtime_error("interrupted by signal " + std::to_string(interrupt_signal()));
   std::cout << "[" << scene.name << "] report: " << (dir / "report.md").string() << "\n";
 }
 
@@ -311,6 +258,7 @@ void run_scene_list(const PipelineArgs& args, const std::vector<std::string>& sc
       if (d == dir) throw std::runtime_error("--scene: two scenes would share the output folder " + dir.string());
     dirs.push_back(dir);
   }
+  for (const auto& name : scenes) load_scene(name, parse_overrides(args.sets));  // every scene valid before any output
   for (std::size_t i = 0; i < scenes.size(); ++i) run_one(args, dirs[i], scenes[i]);
   const double na = std::nan("");
   auto cell = [](double v, double se) {
@@ -361,6 +309,9 @@ void add_pipeline_command(CLI::App& app) {
   cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", args->force, "redo every stage even when its outputs are up to date");
+  cmd->add_option("--set", args->sets,
+                  "KEY=VALUE: override a scene key by its dotted TOML path (e.g. time_step.fill=1e-4; repeatable; "
+                  "docs/cli.md lists the keys)");
   cmd->callback([args] {
     if (args->scene == "paper-all") {
       run_scene_list(*args, {"paper-e1.00", "paper-e1.04", "paper-e1.21", "paper-e2.25", "paper-e3.00", "paper-e4.00"});

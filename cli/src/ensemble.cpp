@@ -1,10 +1,5 @@
 #include "ensemble.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <fstream>
@@ -22,8 +17,7 @@
 #include "janssen/md/state_io.hpp"
 #include "janssen_version.hpp"
 #include "pipeline_stages.hpp"
-
-extern char** environ;
+#include "stages.hpp"
 
 namespace janssen::cli {
 
@@ -84,55 +78,6 @@ std::vector<int> realizations_of_rank(int count, int rank, int size) {
 
 namespace {
 
-std::atomic<int> g_signal{0};
-std::mutex g_hdf5_mutex;  // Debian's serial HDF5 is not thread-safe: one reader at a time
-constexpr int kMaxChildren = 256;
-std::atomic<pid_t> g_children[kMaxChildren];
-
-extern "C" void forward_signal(int sig) {
-  g_signal = sig;
-  for (auto& c : g_children) {
-    const pid_t pid = c.load();
-    if (pid > 0) ::kill(pid, sig);
-  }
-}
-
-std::string self_executable() {
-  std::error_code ec;
-  const auto p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot locate the janssen executable (/proc/self/exe): " + ec.message());
-  return p.string();
-}
-
-// Runs argv with stdout and stderr appended to `log`; registered in slot `slot` for signal forwarding.
-void run_child_logged(const std::vector<std::string>& argv, const fs::path& log, int slot) {
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &fa, nullptr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
-  g_children[slot] = pid;
-  if (g_signal != 0) ::kill(pid, g_signal.load());  // a signal that came just before the registration
-  int status = 0;
-  const pid_t w = waitpid(pid, &status, 0);
-  g_children[slot] = 0;
-  if (w < 0) throw std::runtime_error("waiting for " + argv[0] + " failed");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string cmd;
-    for (const auto& a : argv) cmd += (cmd.empty() ? "" : " ") + a;
-    throw std::runtime_error(fmt::format("{} ({}; output in {})", cmd,
-                                         WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
-                                                           : "signal " + std::to_string(WTERMSIG(status)),
-                                         log.string()));
-  }
-}
-
 bool estimates_present(const fs::path& json) {
   std::ifstream in(json);
   if (!in) return false;
@@ -144,118 +89,120 @@ bool estimates_present(const fs::path& json) {
   }
 }
 
-RealizationOutcome run_one(const Scene& base, int index, const EnsembleRunOptions& opt, int slot,
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return in ? os.str() : std::string();
+}
+
+RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions& opt,
                            const std::function<void(const std::string&)>& log) {
+  const Scene& base = *task.scene;
+  const int index = task.index;
   RealizationOutcome outcome;
   outcome.index = index;
-  const fs::path dir = realization_dir(opt.out, index);
+  const fs::path dir = realization_dir(task.out, index);
   const std::string label = realization_label(index);
-  auto say = [&](const std::string& line) { log(opt.log_prefix + "[" + label + "] " + line); };
+  auto say = [&](const std::string& line) { log(opt.log_prefix + task.log_prefix + "[" + label + "] " + line); };
+  const std::string text = [&] {
+    try {
+      return realization_scene_text(base, index);
+    } catch (const std::exception& e) {
+      outcome.message = e.what();
+      return std::string();
+    }
+  }();
+  if (text.empty()) return outcome;
+  const std::string fill_fingerprint = Fingerprint().add(std::string("janssen ") + JANSSEN_VERSION).add(text).hex();
+  const fs::path failed_file = dir / "failed.json";
+  if (opt.keep_failures && !opt.force && !opt.retry_failed && fs::exists(failed_file)) {
+    try {
+      const auto j = nlohmann::json::parse(read_text(failed_file));
+      if (j.at("fill_fingerprint").get<std::string>() == fill_fingerprint) {
+        outcome.recorded_failure = true;
+        outcome.message = j.at("message").get<std::string>();
+        say("failed in an earlier run, not redone (--retry-failed redoes it): " + outcome.message);
+        return outcome;
+      }
+    } catch (const std::exception&) {
+      // unreadable record: run it again
+    }
+  }
   try {
     fs::create_directories(dir);
-    const std::string text = realization_scene_text(base, index);
     const fs::path scene_file = dir / "scene.toml";
-    {  // rewrite only when it differs, so the fill's fingerprint and checkpoint stay valid
-      std::ifstream in(scene_file, std::ios::binary);
-      std::ostringstream os;
-      os << in.rdbuf();
-      if (!in || os.str() != text)
-        write_file_atomically(scene_file, true, [&](std::ostream& o) { o << text; });
-    }
-    const std::string exe = self_executable();
-    const std::string version = std::string("janssen ") + JANSSEN_VERSION;
-    const fs::path filling = dir / "filling.h5", profiles = dir / "profiles.h5", log_file = dir / "log.txt";
-    const fs::path wall = dir / "wall.csv", section = dir / "section.csv", estimates = dir / "estimates.json";
+    // rewrite only when it differs, so the fill's fingerprint and checkpoint stay valid
+    if (read_text(scene_file) != text) write_file_atomically(scene_file, true, [&](std::ostream& o) { o << text; });
     StageRunner stages(dir, opt.force, say);
     stages.set_command("janssen ensemble (realization " + std::to_string(index) + ")");
-    // fill: fingerprint = version + scene text (the thread count changes only the rounding of sums).
-    stages.run("fill", Fingerprint().add(version).add(text).hex(), {filling}, [&] {
-      const fs::path checkpoint = filling.string() + ".checkpoint";
-      bool resume = false;
-      if (fs::exists(checkpoint) && !opt.force) {
-        try {
-          std::lock_guard<std::mutex> lock(g_hdf5_mutex);
-          resume = md::read_filling(checkpoint.string()).scene_text == text;
-        } catch (const std::exception&) {
-          resume = false;  // unreadable checkpoint: start over
-        }
-      }
-      if (resume) say("stage fill: resuming from " + checkpoint.string());
-      std::vector<std::string> argv = {exe, "fill", "--scene", scene_file.string(), "--out", filling.string(),
-                                       "--threads", std::to_string(opt.threads), "--checkpoint-every",
-                                       format_double(opt.checkpoint_every), "--force"};
-      if (resume) argv.push_back("--resume");
-      run_child_logged(argv, log_file, slot);
-    });
-    stages.run("measure", Fingerprint().add(version).add_file(filling).hex(), {profiles, wall, section}, [&] {
-      run_child_logged({exe, "measure", filling.string(), "--out", profiles.string(), "--csv-dir", dir.string(), "--force"},
-                       log_file, slot);
-    });
+    FillingStageOptions fo;
+    fo.dir = dir;
+    fo.scene_text = text;
+    fo.scene_args = {"--scene", scene_file.string()};
+    fo.threads = opt.threads;
+    fo.checkpoint_every = opt.checkpoint_every;
+    fo.force = opt.force;
+    fo.log = dir / "log.txt";
     // A failed estimation is a result of the realization (recorded, excluded from the pooled
     // estimates, kept in the S(x) functions), not an error of the ensemble.
-    stages.run("estimate", Fingerprint().add(version).add_file(wall).add_file(section).hex(), {estimates}, [&] {
-      try {
-        run_child_logged({exe, "estimate", "--wall-csv", wall.string(), "--section-csv", section.string(), "--json",
-                          estimates.string(), "--force"},
-                         log_file, slot);
-      } catch (const std::exception& e) {
-        if (g_signal != 0) throw;
-        nlohmann::json j;
-        j["termination"] = "failure";
-        std::string reason;  // the child's last error line, else the failed command
-        std::ifstream in(log_file);
-        for (std::string line; std::getline(in, line);)
-          if (line.rfind("janssen: error: ", 0) == 0) reason = line.substr(16);
-        j["message"] = "janssen estimate failed: " + (reason.empty() ? std::string(e.what()) : reason);
-        write_file_atomically(estimates, true, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
-        say("estimation failed (recorded in estimates.json; see log.txt)");
-      }
-    });
+    fo.estimate_failure_is_result = true;
+    run_filling_stages(stages, fo, say);
     outcome.ok = true;
-    outcome.estimated = estimates_present(estimates);
+    outcome.estimated = estimates_present(dir / "estimates.json");
+    std::error_code ec;
+    fs::remove(failed_file, ec);
   } catch (const std::exception& e) {
-    outcome.message = g_signal != 0 ? std::string("interrupted (rerun the same command to resume): ") + e.what() : e.what();
+    outcome.message = interrupted() ? std::string("interrupted (rerun the same command to resume): ") + e.what() : e.what();
     say("FAILED: " + outcome.message);
+    if (opt.keep_failures && !interrupted()) {
+      try {
+        const nlohmann::json j = {{"fill_fingerprint", fill_fingerprint}, {"message", outcome.message}};
+        write_file_atomically(failed_file, true, [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+      } catch (const std::exception&) {
+        // the failure is still reported; the next run tries again
+      }
+    }
   }
   return outcome;
 }
 
 }  // namespace
 
-bool ensemble_interrupted() { return g_signal != 0; }
+bool ensemble_interrupted() { return interrupted(); }
+
+std::vector<RealizationOutcome> run_realization_tasks(const std::vector<RealizationTask>& tasks,
+                                                      const EnsembleRunOptions& opt,
+                                                      const std::function<void(const std::string&)>& log) {
+  if (opt.jobs < 1 || opt.jobs > 256)
+    throw std::invalid_argument(fmt::format("run_realizations: jobs = {}: expected 1 ... 256", opt.jobs));
+  std::vector<RealizationOutcome> outcomes(tasks.size());
+  std::atomic<std::size_t> next{0};
+  InterruptGuard guard;  // SIGINT/SIGTERM go to the running children; no new realization starts
+  auto worker = [&] {
+    for (std::size_t k = next++; k < tasks.size(); k = next++) {
+      if (interrupted()) {
+        outcomes[k].index = tasks[k].index;
+        outcomes[k].message = "interrupted before it started";
+        continue;
+      }
+      outcomes[k] = run_one(tasks[k], opt, log);
+    }
+  };
+  const int workers = std::min<int>(opt.jobs, int(tasks.size()));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < workers; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  return outcomes;
+}
 
 std::vector<RealizationOutcome> run_realizations(const Scene& base, const std::vector<int>& indices,
                                                  const EnsembleRunOptions& opt,
                                                  const std::function<void(const std::string&)>& log) {
-  if (opt.jobs < 1 || opt.jobs > kMaxChildren)
-    throw std::invalid_argument(fmt::format("run_realizations: jobs = {}: expected 1 ... {}", opt.jobs, kMaxChildren));
-  std::vector<RealizationOutcome> outcomes(indices.size());
-  std::atomic<std::size_t> next{0};
-  g_signal = 0;
-  for (auto& c : g_children) c = 0;
-  struct sigaction sa {}, old_int{}, old_term{};
-  sa.sa_handler = forward_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  auto worker = [&](int slot) {
-    for (std::size_t k = next++; k < indices.size(); k = next++) {
-      if (g_signal != 0) {
-        outcomes[k].index = indices[k];
-        outcomes[k].message = "interrupted before it started";
-        continue;
-      }
-      outcomes[k] = run_one(base, indices[k], opt, slot, log);
-    }
-  };
-  const int workers = std::min<int>(opt.jobs, int(indices.size()));
-  std::vector<std::thread> threads;
-  for (int t = 1; t < workers; ++t) threads.emplace_back(worker, t);
-  worker(0);
-  for (auto& t : threads) t.join();
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  return outcomes;
+  std::vector<RealizationTask> tasks;
+  for (int i : indices) tasks.push_back({&base, opt.out, i, ""});
+  return run_realization_tasks(tasks, opt, log);
 }
 
 }  // namespace janssen::cli

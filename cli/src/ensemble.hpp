@@ -7,8 +7,8 @@
 // --jobs and any number of MPI ranks. Its scene is the base scene's text with the top-level `seed`
 // and `name` lines replaced (every other line, comments included, kept as written).
 //
-// Each realization lives in DIR/realizations/rNNNN/ and runs three resumable stages of the pipeline
-// (fill, measure, estimate) as child processes of this executable, recorded in its stages.json
+// Each realization lives in DIR/realizations/rNNNN/ and runs the three resumable stages of
+// stages.hpp (fill, measure, estimate) as child processes of this executable, recorded in its stages.json
 // (pipeline_stages.hpp): a finished realization is not redone, an interrupted fill resumes from its
 // checkpoint. Children write their output to rNNNN/log.txt.
 #include <cstdint>
@@ -46,13 +46,27 @@ struct EnsembleRunOptions {
   double checkpoint_every = 30;    // wall seconds between fill checkpoints (>= 0)
   bool force = false;              // redo every stage
   std::string log_prefix;          // e.g. "[rank 1] "
+  // true: a realization that fails (not by a signal) writes rNNNN/failed.json (message and the fill
+  // fingerprint), and a rerun reports it as failed without redoing it unless its scene changed or
+  // `force` / `retry_failed` (janssen study: a blow-up is a result of its level)
+  bool keep_failures = false;
+  bool retry_failed = false;
 };
 
 struct RealizationOutcome {
   int index = 0;
   bool ok = false;                 // every stage done or up to date
   bool estimated = false;          // estimates.json holds estimates (the estimation did not fail)
+  bool recorded_failure = false;   // failed in an earlier run (DIR/rNNNN/failed.json), not redone
   std::string message;             // why it failed
+};
+
+// One realization to run: realization `index` of the ensemble of `scene` in folder `out`.
+struct RealizationTask {
+  const Scene* scene = nullptr;
+  std::filesystem::path out;
+  int index = 0;
+  std::string log_prefix;  // before the realization's label in its log lines, e.g. "[level] "
 };
 
 std::filesystem::path realization_dir(const std::filesystem::path& out, int index);
@@ -64,6 +78,11 @@ std::filesystem::path realization_dir(const std::filesystem::path& out, int inde
 std::vector<RealizationOutcome> run_realizations(const Scene& base, const std::vector<int>& indices,
                                                  const EnsembleRunOptions& options,
                                                  const std::function<void(const std::string&)>& log);
+// The same for tasks of several ensembles (options.out unused: each task names its folder), in
+// the order given, `jobs` at a time.
+std::vector<RealizationOutcome> run_realization_tasks(const std::vector<RealizationTask>& tasks,
+                                                      const EnsembleRunOptions& options,
+                                                      const std::function<void(const std::string&)>& log);
 
 // True once SIGINT/SIGTERM arrived during run_realizations.
 bool ensemble_interrupted();

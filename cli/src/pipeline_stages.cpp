@@ -51,7 +51,7 @@ StageRunner::StageRunner(fs::path dir, bool force, std::function<void(const std:
     const auto j = nlohmann::json::parse(in);
     for (const auto& [name, rec] : j.at("stages").items())
       records_[name] = StageRecord{rec.at("fingerprint").get<std::string>(), rec.at("status").get<std::string>(),
-                                   rec.at("seconds").get<double>()};
+                                   rec.at("seconds").get<double>(), rec.value("cpu_seconds", 0.0)};
   } catch (const std::exception&) {
     records_.clear();  // unreadable record: every stage is redone
   }
@@ -71,16 +71,20 @@ void StageRunner::run(const std::string& name, const std::string& fingerprint, c
     return;
   }
   log_("stage " + name + ": running");
+  // A rerun of a failed (e.g. interrupted, then resumed) stage adds to the CPU time it had used.
+  cpu_ = !force_ && it != records_.end() && it->second.status == "failed" && it->second.fingerprint == fingerprint
+             ? it->second.cpu_seconds
+             : 0;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     body();
   } catch (...) {
-    records_[name] = StageRecord{fingerprint, "failed", 0};
+    records_[name] = StageRecord{fingerprint, "failed", 0, cpu_};
     save();
     throw;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  records_[name] = StageRecord{fingerprint, "done", s};
+  records_[name] = StageRecord{fingerprint, "done", s, cpu_};
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.2f", s);
   log_("stage " + name + ": done in " + secs + " s");
@@ -92,7 +96,8 @@ void StageRunner::save() const {
   j["command"] = command_;
   j["stages"] = nlohmann::json::object();
   for (const auto& [name, rec] : records_)
-    j["stages"][name] = {{"fingerprint", rec.fingerprint}, {"status", rec.status}, {"seconds", rec.seconds}};
+    j["stages"][name] = {{"fingerprint", rec.fingerprint}, {"status", rec.status}, {"seconds", rec.seconds},
+                         {"cpu_seconds", rec.cpu_seconds}};
   j["order"] = order_;
   write_file_atomically(dir_ / "stages.json", true, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }

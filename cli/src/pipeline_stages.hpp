@@ -27,6 +27,7 @@ struct StageRecord {
   std::string fingerprint;
   std::string status;  // "done" (ran now), "up to date" (skipped), "failed"
   double seconds = 0;  // wall time of the run that produced the outputs
+  double cpu_seconds = 0;  // CPU time charged by the body (charge_cpu), summed over failed or interrupted runs
 };
 
 class StageRunner {
@@ -40,6 +41,8 @@ class StageRunner {
            const std::function<void()>& body);
 
   void set_command(std::string command) { command_ = std::move(command); }
+  // Adds CPU seconds (e.g. of a child process) to the stage that is running.
+  void charge_cpu(double seconds) { cpu_ += seconds; }
   const std::map<std::string, StageRecord>& records() const { return records_; }
 
  private:
@@ -50,6 +53,7 @@ class StageRunner {
   std::map<std::string, StageRecord> records_;
   std::vector<std::string> order_;
   std::string command_;
+  double cpu_ = 0;
 };
 
 }  // namespace janssen::cli

@@ -36,7 +36,38 @@ std::vector<std::string> builtin_scene_names();
 // The embedded TOML text of a built-in scene; std::runtime_error listing the names if unknown.
 const std::string& builtin_scene_text(const std::string& name);
 
-// `--scene NAME|file.toml`: a built-in name, else a path to a TOML file (must exist).
-Scene load_scene(const std::string& name_or_path);
+// `--set KEY=VALUE`: a scene key by its dotted TOML path (`time_step.fill`, `engine.integrator`,
+// `seed`) and a value, read with the key's type (number, integer, true/false, a name; quotes optional).
+struct SceneOverride {
+  std::string key, value;
+  std::string text() const { return key + "=" + value; }
+};
+// Splits "KEY=VALUE" (spaces around either trimmed); std::runtime_error naming `arg` without '='.
+SceneOverride parse_override(const std::string& arg);
+std::vector<SceneOverride> parse_overrides(const std::vector<std::string>& args);
+// "--set K1=V1 --set K2=V2" (empty for none).
+std::string overrides_text(const std::vector<SceneOverride>& overrides);
+
+// The effective scene text: `text` with each override applied in turn, each checked as a scene
+// file's value is (unknown key, wrong type, out of range, a key set twice: std::runtime_error
+// "--set KEY=VALUE: ..." naming key and value). The key's line is replaced by
+// `KEY = VALUE  # --set KEY=VALUE` (or added to its table), every other line kept; `text` itself
+// when there are no overrides.
+std::string apply_overrides(const std::string& text, const std::string& source,
+                            const std::vector<SceneOverride>& overrides);
+
+// `--scene NAME|file.toml`: a built-in name, else a path to a TOML file (must exist), with the
+// overrides applied (Scene::text is then the effective text; cross-field errors name the source
+// "SCENE with --set ...").
+Scene load_scene(const std::string& name_or_path, const std::vector<SceneOverride>& overrides = {});
+
+// Every scene key (one table per options struct in scene.cpp drives the reader, the range checks
+// and --set): dotted path, type, the constraint on its value, the default as TOML.
+struct SceneKeyInfo {
+  std::string path, type, expected, default_value;
+};
+std::vector<SceneKeyInfo> scene_keys();
+// The value of `key` (a dotted path) in `scene`, as TOML; std::runtime_error for an unknown key.
+std::string scene_value_toml(const Scene& scene, const std::string& key);
 
 }  // namespace janssen::cli

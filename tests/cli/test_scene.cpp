@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <map>
+#include <set>
+#include <string>
 
 #include "scene.hpp"
 
@@ -109,4 +111,74 @@ TEST_CASE("scene: the [sleep] table sets the fill's sleep rule and the engine's 
   CHECK_THROWS_WITH(parse_scene("[sleep]\ndepth = 0\n", "s.toml", "s"), Catch::Contains("sleep.depth = 0"));
   CHECK_THROWS_WITH(parse_scene("[sleep]\nwake_speed = -1\n", "s.toml", "s"), Catch::Contains("sleep.wake_speed = -1"));
   CHECK_THROWS_WITH(parse_scene("[sleep]\nsleepy = 1\n", "s.toml", "s"), Catch::Contains("sleep.sleepy"));
+}
+
+TEST_CASE("scene: --set overrides any key by its dotted path, read with the key's type", "[md]") {
+  const Scene s = load_scene("tiny", parse_overrides({"engine.integrator=explicit_euler", "time_step.fill=1e-4",
+                                                      "sleep.enabled=true", "particles.count=12", "seed=7",
+                                                      "trigger.kind=\"max_kinetic_energy\"", "silo.width=0.1"}));
+  CHECK(s.engine.integrator == janssen::md::Integrator::explicit_euler);
+  CHECK(s.fill.fill_time_step == 1e-4);
+  CHECK(s.fill.sleep);
+  CHECK(s.fill.particles == 12);
+  CHECK(s.fill.seed == 7);
+  CHECK(s.fill.trigger == janssen::md::DropTrigger::max_kinetic_energy);
+  CHECK(s.fill.half_width == 0.05);
+  // The effective text is the scene file with those lines replaced, and reads back to the same scene.
+  CHECK(s.text.find("fill = 0.0001  # --set time_step.fill=1e-4") != std::string::npos);
+  CHECK(s.text.find("# Tiny scene for end-to-end tests") != std::string::npos);
+  const Scene again = parse_scene(s.text, "effective.toml", "tiny");
+  for (const auto& k : scene_keys()) CHECK(scene_value_toml(again, k.path) == scene_value_toml(s, k.path));
+  // No overrides: the text as written (fills and their checkpoints stay valid).
+  CHECK(load_scene("tiny").text == builtin_scene_text("tiny"));
+}
+
+TEST_CASE("scene: --set adds a key missing from the file to its table, or the table", "[md]") {
+  const std::string text = "seed = 3\n[silo]\nwidth = 0.3\n";
+  const std::string out = apply_overrides(text, "s.toml", parse_overrides({"silo.width=0.2", "particles.aspect=2", "name=x"}));
+  const Scene s = parse_scene(out, "s.toml", "s");
+  CHECK(s.fill.half_width == 0.1);
+  CHECK(s.fill.aspect == 2);
+  CHECK(s.name == "x");
+  CHECK(s.fill.seed == 3);
+  // A layout the line edit cannot handle (an inline table) is written anew, with the same meaning.
+  const Scene inl = parse_scene(apply_overrides("silo = {width = 0.3}\n", "i.toml", parse_overrides({"silo.width=0.2"})),
+                                "i.toml", "i");
+  CHECK(inl.fill.half_width == 0.1);
+}
+
+TEST_CASE("scene: a bad --set names the key and the value, as a bad scene file does", "[md]") {
+  auto set = [](const std::string& arg) { return load_scene("tiny", parse_overrides({arg})); };
+  CHECK_THROWS_WITH(set("time_step.fil=1e-4"),
+                    Catch::Contains("--set time_step.fil=1e-4") && Catch::Contains("not a known scene key") &&
+                        Catch::Contains("time_step.fill"));
+  CHECK_THROWS_WITH(set("nosuch.key=1"), Catch::Contains("nosuch.key") && Catch::Contains("[time_step]"));
+  CHECK_THROWS_WITH(set("time_step.fill=-1"),
+                    Catch::Contains("time_step.fill = -1") && Catch::Contains("out of range") && Catch::Contains("(0, 1]"));
+  CHECK_THROWS_WITH(set("time_step.fill=fast"), Catch::Contains("time_step.fill = fast") && Catch::Contains("not a number"));
+  CHECK_THROWS_WITH(set("particles.count=2.5"), Catch::Contains("particles.count = 2.5") && Catch::Contains("not an integer"));
+  CHECK_THROWS_WITH(set("sleep.enabled=yes"), Catch::Contains("sleep.enabled = yes") && Catch::Contains("boolean"));
+  CHECK_THROWS_WITH(set("engine.integrator=rk4"),
+                    Catch::Contains("engine.integrator = \"rk4\"") && Catch::Contains("explicit_euler"));
+  CHECK_THROWS_WITH(set("silo.width=0.01"), Catch::Contains("with --set silo.width=0.01") && Catch::Contains("half_width"));
+  CHECK_THROWS_WITH(set("time_step.fill"), Catch::Contains("expected KEY=VALUE"));
+  CHECK_THROWS_WITH(load_scene("tiny", parse_overrides({"seed=1", "seed=2"})), Catch::Contains("more than once"));
+}
+
+TEST_CASE("scene: every key of the option tables has a type, a constraint and a default that --set accepts",
+          "[md]") {
+  const auto keys = scene_keys();
+  CHECK(keys.size() == 53);
+  std::set<std::string> paths;
+  const Scene d = parse_scene("", "d.toml", "d");
+  for (const auto& k : keys) {
+    CHECK(paths.insert(k.path).second);
+    CHECK(!k.type.empty());
+    CHECK(!k.expected.empty());
+    if (k.path == "name") continue;
+    // Setting every key to its default value gives the default scene.
+    const Scene s =
+        parse_scene(apply_overrides("", "d.toml", parse_overrides({k.path + "=" + k.default_value})), "d.toml", "d");
+    CHECK(scene_value_toml(s, k.path) == scene_value_toml(d, k.path));
+  }
 }
