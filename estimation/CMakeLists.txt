@@ -11,6 +11,7 @@ add_library(janssen_estimation
   src/synthetic.cpp
   src/predictions.cpp
   src/procedure.cpp
+  src/comparison.cpp
 )
 add_library(janssen::estimation ALIAS janssen_estimation)
 set_target_properties(janssen_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME janssen_estimation)

@@ -9,4 +9,5 @@ janssen_add_catch_test(test_estimation
     test_goodness_of_fit.cpp
     test_predictions.cpp
     test_procedure.cpp
+    test_comparison.cpp
   LIBS janssen::estimation LABELS estimation)
