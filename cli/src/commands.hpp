@@ -13,5 +13,6 @@ void register_measure(CLI::App& app);      // janssen measure (cmd_measure.cpp)
 void register_estimate(CLI::App& app);     // janssen estimate (cmd_estimate.cpp)
 void add_pipeline_command(CLI::App& app);  // janssen pipeline (cmd_pipeline.cpp)
 void register_ensemble(CLI::App& app);     // janssen ensemble (cmd_ensemble.cpp)
+void register_study(CLI::App& app);        // janssen study (cmd_study.cpp)
 
 }  // namespace janssen::cli

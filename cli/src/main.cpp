@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   janssen::cli::add_pipeline_command(app);
   janssen::cli::register_estimate(app);
   janssen::cli::register_ensemble(app);
+  janssen::cli::register_study(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

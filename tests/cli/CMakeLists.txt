@@ -64,3 +64,10 @@ if(JANSSEN_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(ensemble_mpi_two_ranks_match_the_local_run PROPERTIES LABELS "validation;ensemble;mpi" TIMEOUT 300
     FIXTURES_REQUIRED ensemble_tiny)
 endif()
+
+# `janssen study` (docs/studies.md): --set on an unknown key writes nothing; the tiny scene at two
+# tangential-slip levels x 3 realizations, 2 at a time: study.json of the issue's shape, finite
+# values, common seeds; a rerun redoes nothing.
+add_test(NAME study_tiny_two_levels_writes_study_json_and_reruns_nothing
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_BINARY_DIR}/study_tiny)
+set_tests_properties(study_tiny_two_levels_writes_study_json_and_reruns_nothing PROPERTIES LABELS "validation;study" TIMEOUT 600)
