@@ -36,7 +36,7 @@ TEST_CASE("scene: every built-in scene parses and matches the paper's Table 1", 
   CHECK(2 * q.fill.half_width == Approx(0.2).epsilon(1e-15));
   const Scene t = load_scene("tiny");
   CHECK(t.fill.particles < 100);
-  CHECK(builtin_scene_names().size() == 8);
+  CHECK(builtin_scene_names().size() == 14);
 }
 
 TEST_CASE("scene: an empty scene takes every default", "[md]") {
@@ -180,5 +180,27 @@ TEST_CASE("scene: every key of the option tables has a type, a constraint and a 
     const Scene s =
         parse_scene(apply_overrides("", "d.toml", parse_overrides({k.path + "=" + k.default_value})), "d.toml", "d");
     CHECK(scene_value_toml(s, k.path) == scene_value_toml(d, k.path));
+  }
+}
+
+TEST_CASE("scene: the paper-literal scenes differ from paper-eX only in the documented numerics", "[md]") {
+  const std::set<std::string> documented = {"name", "description", "time_step.fill", "time_step.allow_unstable",
+                                            "time_step.keep_velocities_at_restart", "relax.quench", "sleep.enabled",
+                                            "engine.integrator", "engine.tangential_slip"};
+  for (const char* e : {"1.00", "1.04", "1.21", "2.25", "3.00", "4.00"}) {
+    const Scene lit = load_scene(std::string("paper-literal-e") + e), conv = load_scene(std::string("paper-e") + e);
+    CHECK(lit.name == std::string("paper-literal-e") + e);
+    std::set<std::string> differ;
+    for (const auto& k : scene_keys())
+      if (scene_value_toml(lit, k.path) != scene_value_toml(conv, k.path)) differ.insert(k.path);
+    for (const auto& k : differ) CHECK(documented.count(k) == 1);
+    CHECK(lit.fill.fill_time_step == 1e-4);
+    CHECK(lit.fill.relax_time_step == 1e-5);
+    CHECK(lit.fill.allow_unstable_time_step);
+    CHECK(!lit.fill.keep_velocities_at_restart);
+    CHECK(!lit.fill.relax_quench);
+    CHECK(!lit.fill.sleep);
+    CHECK(lit.engine.integrator == janssen::md::Integrator::explicit_euler);
+    CHECK(lit.engine.tangential_slip == janssen::md::TangentialSlip::no_reset);
   }
 }
