@@ -283,6 +283,10 @@ def main():
     r = Report(d)
     r.heading("Scene and provenance")
     r.table(["item", "value"], [[k, fmt(fill[k])] for k in fill.get("provenance_keys", []) if k in fill])
+    overrides = [l for l in fill.get("scene_text", "").splitlines() if "# --set " in l]
+    if overrides:
+        r.para("Scene keys overridden on the command line (`--set`; the effective scene is in filling.json, `scene_text`):")
+        r.code("\n".join(overrides))
     r.heading("The filling")
     r.table(["quantity", "value"], [[label, fmt(fill.get(k))] for k, label in (
         ("particles", "particles"), ("aspect_ratio", "aspect ratio e = a/b"),
