@@ -128,24 +128,8 @@ void run_ensemble(const EnsembleArgs& a) {
   const Scene base = load_scene(a.scene, overrides);
   MpiSession mpi(mpi_wanted());
   const fs::path out(a.out);
-  std::string mkdir_error;
-  if (mpi.rank() == 0) {
-    try {
-      fs::create_directories(out / "realizations");
-    } catch (const std::exception& e) {
-      mkdir_error = e.what();
-    }
-  }
-  // A barrier (the folder exists for every rank), and every rank stops if rank 0 could not make it.
-  if (mpi.sum(mkdir_error.empty() ? 0 : 1) > 0)
-    throw std::runtime_error("--out " + a.out + ": cannot create the folder" +
-                             (mkdir_error.empty() ? std::string(" (on rank 0)") : ": " + mkdir_error));
-
-  std::mutex log_mutex;
-  auto log = [&](const std::string& line) {
-    std::lock_guard<std::mutex> lock(log_mutex);
-    std::cout << line << "\n" << std::flush;
-  };
+  create_folders_on_rank_0(mpi, {out / "realizations"}, "--out " + a.out);
+  const auto log = serialised_stdout_log();
   EnsembleRunOptions opt;
   opt.out = out;
   opt.jobs = a.jobs;

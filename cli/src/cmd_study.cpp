@@ -110,23 +110,10 @@ void run_study(const StudyArgs& a) {
 
   MpiSession mpi(mpi_wanted());
   const fs::path out(a.out);
-  std::string mkdir_error;
-  if (mpi.rank() == 0) {
-    try {
-      for (const auto& level : in.levels) fs::create_directories(out / "levels" / level.folder / "realizations");
-    } catch (const std::exception& e) {
-      mkdir_error = e.what();
-    }
-  }
-  if (mpi.sum(mkdir_error.empty() ? 0 : 1) > 0)
-    throw std::runtime_error("--out " + a.out + ": cannot create the folders" +
-                             (mkdir_error.empty() ? std::string(" (on rank 0)") : ": " + mkdir_error));
-
-  std::mutex log_mutex;
-  auto log = [&](const std::string& line) {
-    std::lock_guard<std::mutex> lock(log_mutex);
-    std::cout << line << "\n" << std::flush;
-  };
+  std::vector<fs::path> folders;
+  for (const auto& level : in.levels) folders.push_back(out / "levels" / level.folder / "realizations");
+  create_folders_on_rank_0(mpi, folders, "--out " + a.out);
+  const auto log = serialised_stdout_log();
   // Realization-major order: r0 of every level, then r1, ...; task k runs on rank k mod P.
   std::vector<RealizationTask> tasks;
   std::vector<std::string> task_levels;

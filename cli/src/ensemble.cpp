@@ -3,6 +3,8 @@
 #include <atomic>
 #include <csignal>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "cli_common.hpp"
+#include "ensemble_mpi.hpp"
 #include "janssen/md/state_io.hpp"
 #include "janssen_version.hpp"
 #include "pipeline_stages.hpp"
@@ -170,6 +173,29 @@ RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions
 }  // namespace
 
 bool ensemble_interrupted() { return interrupted(); }
+
+void create_folders_on_rank_0(const MpiSession& mpi, const std::vector<fs::path>& folders, const std::string& what) {
+  std::string error;
+  if (mpi.rank() == 0) {
+    try {
+      for (const auto& f : folders) fs::create_directories(f);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  // A barrier (the folders exist for every rank), and every rank stops if rank 0 could not make them.
+  if (mpi.sum(error.empty() ? 0 : 1) > 0)
+    throw std::runtime_error(what + ": cannot create the folder" +
+                             (error.empty() ? std::string(" (on rank 0)") : ": " + error));
+}
+
+std::function<void(const std::string&)> serialised_stdout_log() {
+  auto mutex = std::make_shared<std::mutex>();
+  return [mutex](const std::string& line) {
+    std::lock_guard<std::mutex> lock(*mutex);
+    std::cout << line << "\n" << std::flush;
+  };
+}
 
 std::vector<RealizationOutcome> run_realization_tasks(const std::vector<RealizationTask>& tasks,
                                                       const EnsembleRunOptions& opt,

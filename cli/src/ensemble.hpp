@@ -84,6 +84,14 @@ std::vector<RealizationOutcome> run_realization_tasks(const std::vector<Realizat
                                                       const EnsembleRunOptions& options,
                                                       const std::function<void(const std::string&)>& log);
 
+class MpiSession;
+// Rank 0 creates the folders; a barrier, and every rank throws std::runtime_error ("WHAT: cannot
+// create the folder...") if rank 0 could not.
+void create_folders_on_rank_0(const MpiSession& mpi, const std::vector<std::filesystem::path>& folders,
+                              const std::string& what);
+// A log function writing whole lines to stdout, safe to call from several threads.
+std::function<void(const std::string&)> serialised_stdout_log();
+
 // True once SIGINT/SIGTERM arrived during run_realizations.
 bool ensemble_interrupted();
 
