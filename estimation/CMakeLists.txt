@@ -13,6 +13,7 @@ add_library(janssen_estimation
   src/fit_verdict.cpp
   src/procedure.cpp
   src/ensemble.cpp
+  src/comparison.cpp
 )
 add_library(janssen::estimation ALIAS janssen_estimation)
 set_target_properties(janssen_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME janssen_estimation)

@@ -16,5 +16,6 @@ void register_ensemble(CLI::App& app);     // janssen ensemble (cmd_ensemble.cpp
 void register_import_lammps(CLI::App& app); // janssen import-lammps (cmd_import_lammps.cpp)
 void register_export(CLI::App& app);       // janssen export (cmd_export.cpp)
 void register_structure(CLI::App& app);    // janssen structure (cmd_structure.cpp)
+void register_study(CLI::App& app);        // janssen study (cmd_study.cpp)
 
 }  // namespace janssen::cli

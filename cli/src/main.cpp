@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   janssen::cli::register_import_lammps(app);
   janssen::cli::register_export(app);
   janssen::cli::register_structure(app);
+  janssen::cli::register_study(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

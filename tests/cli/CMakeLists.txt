@@ -89,3 +89,10 @@ add_test(NAME lammps_deck_silo_imports_with_a_static_balance_below_1e-3_W
     ${PROJECT_SOURCE_DIR}/validation/peers/lammps ${CMAKE_CURRENT_BINARY_DIR}/lammps_import)
 set_tests_properties(lammps_deck_silo_imports_with_a_static_balance_below_1e-3_W PROPERTIES
   LABELS "validation;lammps" TIMEOUT 900 SKIP_RETURN_CODE 77)
+
+# `janssen study` (docs/studies.md): --set on an unknown key writes nothing; the tiny scene at two
+# tangential-slip levels x 3 realizations, 2 at a time: study.json of the issue's shape, finite
+# values, common seeds; a rerun redoes nothing.
+add_test(NAME study_tiny_two_levels_writes_study_json_and_reruns_nothing
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_BINARY_DIR}/study_tiny)
+set_tests_properties(study_tiny_two_levels_writes_study_json_and_reruns_nothing PROPERTIES LABELS "validation;study" TIMEOUT 600)

@@ -11,4 +11,5 @@ janssen_add_catch_test(test_estimation
     test_procedure.cpp
     test_ensemble.cpp
     test_fit_verdict.cpp
+    test_comparison.cpp
   LIBS janssen::estimation LABELS estimation)
