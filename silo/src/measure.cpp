@@ -83,6 +83,85 @@ double top_surface(const PileSnapshot& s) {
   return sum / double(columns);
 }
 
+// The wall contacts (by height, descending), the wall and floor loads and the static balance.
+void wall_contacts_and_balance(const PileSnapshot& s, Measurement& m) {
+  const double R = 0.5 * (s.x_right - s.x_left);
+  for (const auto& c : s.walls) {
+    const double fy = c.force_on_particle.y();
+    if (c.wall == Boundary::floor) {
+      m.floor_load += fy;
+      continue;
+    }
+    WallContact w;
+    w.wall = c.wall;
+    w.height = c.point.y();
+    w.depth = (m.top_height - w.height) / R;
+    w.normal = c.wall == Boundary::left_wall ? c.force_on_particle.x() : -c.force_on_particle.x();
+    w.shear = fy;
+    (c.wall == Boundary::left_wall ? m.wall_shear_left : m.wall_shear_right) += fy;
+    m.wall_contacts.push_back(w);
+  }
+  std::stable_sort(m.wall_contacts.begin(), m.wall_contacts.end(),
+                   [](const WallContact& a, const WallContact& b) { return a.height > b.height; });
+  m.balance_relative = (m.wall_shear_left + m.wall_shear_right + m.floor_load - m.total_weight) / m.total_weight;
+
+}
+
+// sigma_v on the depth grid y_k = H - k dx R above the floor.
+void cross_sections(const PileSnapshot& s, double dx, Measurement& m) {
+  const double width = s.x_right - s.x_left;
+  const double R = 0.5 * width;
+  std::vector<double> heights;
+  for (std::size_t k = 1;; ++k) {
+    const double y = m.top_height - double(k) * dx * R;
+    if (!(y > s.floor_y)) break;
+    heights.push_back(y);
+  }
+  std::vector<double> force(heights.size(), 0.0);
+  for_each_branch(s, [&](const Branch& b) {
+    const double lo = std::min(b.p, b.c), hi = std::max(b.p, b.c);
+    if (!(hi > lo)) return;
+    // heights are decreasing: y_k = H - k dx R; indices with lo < y_k < hi.
+    const double kmin = (m.top_height - hi) / (dx * R), kmax = (m.top_height - lo) / (dx * R);
+    const long first = std::max(1L, long(std::floor(kmin)) + 1);
+    const long last = std::min(long(heights.size()), long(std::ceil(kmax)));
+    for (long k = first; k <= last; ++k) {
+      const double y = heights[std::size_t(k - 1)];
+      if (lo < y && y < hi) force[std::size_t(k - 1)] += b.crossing();
+    }
+  });
+  m.sections.reserve(heights.size());
+  for (std::size_t k = 0; k < heights.size(); ++k)
+    m.sections.push_back(Section{heights[k], double(k + 1) * dx, force[k] / width});
+
+}
+
+// Love-Weber slabs from the top down, each of height slab_height R, fully above the floor.
+void love_weber_slabs(const PileSnapshot& s, double slab_height, Measurement& m) {
+  const double width = s.x_right - s.x_left;
+  const double R = 0.5 * width;
+  const double h = slab_height * R;
+  for (std::size_t k = 0;; ++k) {
+    const double y_hi = m.top_height - double(k) * h, y_lo = y_hi - h;
+    if (y_lo < s.floor_y) break;
+    LoveWeberSlab slab;
+    slab.y_lo = y_lo;
+    slab.y_hi = y_hi;
+    slab.depth_mid = (m.top_height - 0.5 * (y_lo + y_hi)) / R;
+    double integral = 0, lw = 0;
+    for_each_branch(s, [&](const Branch& b) {
+      const double lo = std::max(std::min(b.p, b.c), y_lo), hi = std::min(std::max(b.p, b.c), y_hi);
+      if (hi > lo) integral += b.crossing() * (hi - lo);
+      if (y_lo <= b.p && b.p < y_hi) lw += (b.c - b.p) * b.fy;
+    });
+    for (const auto& c : s.centre)
+      if (y_lo <= c.y() && c.y() < y_hi) ++slab.particles;
+    slab.sigma_cut_mean = integral / (width * h);
+    slab.sigma_love_weber = -lw / (width * h);
+    m.slabs.push_back(slab);
+  }
+}
+
 }  // namespace
 
 PileSnapshot make_snapshot(const md::System& sys) {
@@ -172,72 +251,9 @@ Measurement measure(const PileSnapshot& s, const MeasureOptions& options) {
   m.coordination_number = 2.0 * double(pp) / double(n);
   m.coordination_with_walls = (2.0 * double(pp) + double(pw)) / double(n);
 
-  // Wall contacts and the static balance.
-  for (const auto& c : s.walls) {
-    const double fy = c.force_on_particle.y();
-    if (c.wall == Boundary::floor) {
-      m.floor_load += fy;
-      continue;
-    }
-    WallContact w;
-    w.wall = c.wall;
-    w.height = c.point.y();
-    w.depth = (m.top_height - w.height) / R;
-    w.normal = c.wall == Boundary::left_wall ? c.force_on_particle.x() : -c.force_on_particle.x();
-    w.shear = fy;
-    (c.wall == Boundary::left_wall ? m.wall_shear_left : m.wall_shear_right) += fy;
-    m.wall_contacts.push_back(w);
-  }
-  std::stable_sort(m.wall_contacts.begin(), m.wall_contacts.end(),
-                   [](const WallContact& a, const WallContact& b) { return a.height > b.height; });
-  m.balance_relative = (m.wall_shear_left + m.wall_shear_right + m.floor_load - m.total_weight) / m.total_weight;
-
-  // Cross-sections on the depth grid: sort the crossing intervals once, then sweep.
-  const double dx = options.section_spacing;
-  std::vector<double> heights;
-  for (std::size_t k = 1;; ++k) {
-    const double y = m.top_height - double(k) * dx * R;
-    if (!(y > s.floor_y)) break;
-    heights.push_back(y);
-  }
-  std::vector<double> force(heights.size(), 0.0);
-  for_each_branch(s, [&](const Branch& b) {
-    const double lo = std::min(b.p, b.c), hi = std::max(b.p, b.c);
-    if (!(hi > lo)) return;
-    // heights are decreasing: y_k = H - k dx R; indices with lo < y_k < hi.
-    const double kmin = (m.top_height - hi) / (dx * R), kmax = (m.top_height - lo) / (dx * R);
-    const long first = std::max(1L, long(std::floor(kmin)) + 1);
-    const long last = std::min(long(heights.size()), long(std::ceil(kmax)));
-    for (long k = first; k <= last; ++k) {
-      const double y = heights[std::size_t(k - 1)];
-      if (lo < y && y < hi) force[std::size_t(k - 1)] += b.crossing();
-    }
-  });
-  m.sections.reserve(heights.size());
-  for (std::size_t k = 0; k < heights.size(); ++k)
-    m.sections.push_back(Section{heights[k], double(k + 1) * dx, force[k] / width});
-
-  // Love-Weber slabs from the top down, each of height love_weber_slab R, fully above the floor.
-  const double h = options.love_weber_slab * R;
-  for (std::size_t k = 0;; ++k) {
-    const double y_hi = m.top_height - double(k) * h, y_lo = y_hi - h;
-    if (y_lo < s.floor_y) break;
-    LoveWeberSlab slab;
-    slab.y_lo = y_lo;
-    slab.y_hi = y_hi;
-    slab.depth_mid = (m.top_height - 0.5 * (y_lo + y_hi)) / R;
-    double integral = 0, lw = 0;
-    for_each_branch(s, [&](const Branch& b) {
-      const double lo = std::max(std::min(b.p, b.c), y_lo), hi = std::min(std::max(b.p, b.c), y_hi);
-      if (hi > lo) integral += b.crossing() * (hi - lo);
-      if (y_lo <= b.p && b.p < y_hi) lw += (b.c - b.p) * b.fy;
-    });
-    for (const auto& c : s.centre)
-      if (y_lo <= c.y() && c.y() < y_hi) ++slab.particles;
-    slab.sigma_cut_mean = integral / (width * h);
-    slab.sigma_love_weber = -lw / (width * h);
-    m.slabs.push_back(slab);
-  }
+  wall_contacts_and_balance(s, m);
+  cross_sections(s, options.section_spacing, m);
+  love_weber_slabs(s, options.love_weber_slab, m);
   return m;
 }
 

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <ctime>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 
@@ -26,25 +29,6 @@ std::string now_utc() {
   return buf;
 }
 
-void write_provenance(h5::File& f, const Provenance& p) {
-  f.attr("/", "program_version", p.program_version);
-  f.attr("/", "created_utc", p.created_utc.empty() ? now_utc() : p.created_utc);
-  f.attr("/", "command_line", p.command_line);
-  f.attr("/", "seed", std::int64_t(p.seed));
-  f.attr("/", "threads", std::int64_t(p.threads));
-  f.attr("/", "wall_time_seconds", p.wall_time_seconds);
-}
-
-Provenance read_provenance(const h5::File& f) {
-  Provenance p;
-  p.program_version = f.attr_string("/", "program_version");
-  p.created_utc = f.attr_string("/", "created_utc");
-  p.command_line = f.attr_string("/", "command_line");
-  p.seed = std::uint64_t(f.attr_int("/", "seed"));
-  p.threads = int(f.attr_int("/", "threads"));
-  p.wall_time_seconds = f.attr_double("/", "wall_time_seconds");
-  return p;
-}
 
 void check_format(const h5::File& f, const char* expected) {
   if (!f.has_attr("/", "format") || f.attr_string("/", "format") != expected)
@@ -55,21 +39,37 @@ void check_format(const h5::File& f, const char* expected) {
                              std::to_string(format_version) + ")");
 }
 
-const char* trigger_name(DropTrigger t) {
-  switch (t) {
-    case DropTrigger::mean_kinetic_energy: return "mean_kinetic_energy";
-    case DropTrigger::max_kinetic_energy: return "max_kinetic_energy";
-    case DropTrigger::last_particle_at_rest: return "last_particle_at_rest";
-  }
+// Names of the stored enums, in value order.
+constexpr std::pair<DropTrigger, const char*> trigger_names[] = {
+    {DropTrigger::mean_kinetic_energy, "mean_kinetic_energy"},
+    {DropTrigger::max_kinetic_energy, "max_kinetic_energy"},
+    {DropTrigger::last_particle_at_rest, "last_particle_at_rest"}};
+constexpr std::pair<FillPhase, const char*> phase_names[] = {
+    {FillPhase::dropping, "dropping"}, {FillPhase::relaxing, "relaxing"}, {FillPhase::done, "done"}};
+constexpr std::pair<md::ShapeKind, const char*> shape_names[] = {{md::ShapeKind::disk, "disk"},
+                                                                 {md::ShapeKind::ellipse, "ellipse"}};
+template <class E>
+const auto& names_of() {
+  if constexpr (std::is_same_v<E, DropTrigger>) return trigger_names;
+  else if constexpr (std::is_same_v<E, FillPhase>) return phase_names;
+  else return shape_names;
+}
+template <class E>
+const char* enum_name(E e) {
+  for (const auto& [v, name] : names_of<E>())
+    if (v == e) return name;
   return "?";
 }
-const char* phase_name(FillPhase p) {
-  switch (p) {
-    case FillPhase::dropping: return "dropping";
-    case FillPhase::relaxing: return "relaxing";
-    case FillPhase::done: return "done";
+// Throws std::runtime_error "FILE: OBJECT@NAME = "TEXT" is not one of A, B, C" for an unknown name.
+template <class E>
+E enum_from_name(const h5::File& f, const std::string& object, const char* attr) {
+  const std::string text = f.attr_string(object, attr);
+  std::string known;
+  for (const auto& [v, name] : names_of<E>()) {
+    if (text == name) return v;
+    known += (known.empty() ? "" : ", ") + std::string(name);
   }
-  return "?";
+  throw std::runtime_error(f.path() + ": " + object + "@" + attr + " = \"" + text + "\" is not one of " + known);
 }
 
 // The particle arrays, in the order of Particles.
@@ -84,12 +84,55 @@ const Column particle_columns[] = {
     {"inertia", &md::Particles::inertia}, {"fx", &md::Particles::fx}, {"fy", &md::Particles::fy},
     {"torque", &md::Particles::torque}};
 
-// Fill options and material as attributes: (name, member) tables keep writer and reader in step.
-struct DoubleField {
+// Scalar attributes of a struct S, one table per struct driving both the writer and the reader.
+// Stored: doubles as F64, integers and flags as I64, strings as UTF-8, enums by name. An optional
+// key was added after format_version 1 was fixed: files without it keep the default.
+template <class S>
+struct Attr {
   const char* name;
-  double SiloFillOptions::*member;
+  std::variant<double S::*, std::uint64_t S::*, int S::*, bool S::*, std::string S::*, DropTrigger S::*,
+               FillPhase S::*, md::ShapeKind S::*>
+      member;
+  bool optional = false;
 };
-const DoubleField fill_doubles[] = {
+
+template <class S>
+void write_attrs(h5::File& f, const std::string& object, const S& v, const std::vector<Attr<S>>& table) {
+  for (const Attr<S>& a : table)
+    std::visit(
+        [&](auto m) {
+          using M = std::decay_t<decltype(v.*m)>;
+          if constexpr (std::is_same_v<M, double> || std::is_same_v<M, std::string>) f.attr(object, a.name, v.*m);
+          else if constexpr (std::is_enum_v<M>) f.attr(object, a.name, std::string(enum_name(v.*m)));
+          else f.attr(object, a.name, std::int64_t(v.*m));
+        },
+        a.member);
+}
+
+template <class S>
+void read_attrs(const h5::File& f, const std::string& object, S& v, const std::vector<Attr<S>>& table) {
+  for (const Attr<S>& a : table) {
+    if (a.optional && !f.has_attr(object, a.name)) continue;
+    std::visit(
+        [&](auto m) {
+          using M = std::decay_t<decltype(v.*m)>;
+          if constexpr (std::is_same_v<M, double>) v.*m = f.attr_double(object, a.name);
+          else if constexpr (std::is_same_v<M, std::string>) v.*m = f.attr_string(object, a.name);
+          else if constexpr (std::is_same_v<M, bool>) v.*m = f.attr_int(object, a.name) != 0;
+          else if constexpr (std::is_enum_v<M>) v.*m = enum_from_name<M>(f, object, a.name);
+          else v.*m = M(f.attr_int(object, a.name));
+        },
+        a.member);
+  }
+}
+
+const std::vector<Attr<Provenance>> provenance_attrs = {{"program_version", &Provenance::program_version},
+                                                        {"created_utc", &Provenance::created_utc},
+                                                        {"command_line", &Provenance::command_line},
+                                                        {"seed", &Provenance::seed},
+                                                        {"threads", &Provenance::threads},
+                                                        {"wall_time_seconds", &Provenance::wall_time_seconds}};
+const std::vector<Attr<SiloFillOptions>> fill_attrs = {
     {"half_width", &SiloFillOptions::half_width},
     {"aspect", &SiloFillOptions::aspect},
     {"ab_product", &SiloFillOptions::ab_product},
@@ -108,18 +151,69 @@ const DoubleField fill_doubles[] = {
     {"relax_ke_max", &SiloFillOptions::relax_ke_max},
     {"relax_force_ratio", &SiloFillOptions::relax_force_ratio},
     {"relax_min_time", &SiloFillOptions::relax_min_time},
-    {"relax_max_time", &SiloFillOptions::relax_max_time}};
-struct MaterialField {
-  const char* name;
-  double md::Material::*member;
-};
-const MaterialField material_fields[] = {{"normal_stiffness", &md::Material::normal_stiffness},
-                                         {"normal_damping", &md::Material::normal_damping},
-                                         {"tangential_ratio", &md::Material::tangential_ratio},
-                                         {"friction", &md::Material::friction},
-                                         {"wall_tangential_damping", &md::Material::wall_tangential_damping},
-                                         {"mass", &md::Material::mass},
-                                         {"gravity", &md::Material::gravity}};
+    {"relax_max_time", &SiloFillOptions::relax_max_time},
+    {"particles", &SiloFillOptions::particles},
+    {"seed", &SiloFillOptions::seed},
+    {"relax_quiet_checks", &SiloFillOptions::relax_quiet_checks},
+    {"threads", &SiloFillOptions::threads},
+    {"trigger", &SiloFillOptions::trigger},
+    {"random_orientation", &SiloFillOptions::random_orientation},
+    {"allow_unstable_time_step", &SiloFillOptions::allow_unstable_time_step},
+    {"keep_velocities_at_restart", &SiloFillOptions::keep_velocities_at_restart},
+    {"relax_quench", &SiloFillOptions::relax_quench},
+    {"sleep", &SiloFillOptions::sleep, true},
+    {"sleep_depth", &SiloFillOptions::sleep_depth, true},
+    {"sleep_ke", &SiloFillOptions::sleep_ke, true},
+    {"sleep_force_ratio", &SiloFillOptions::sleep_force_ratio, true}};
+const std::vector<Attr<md::Material>> material_attrs = {
+    {"normal_stiffness", &md::Material::normal_stiffness},
+    {"normal_damping", &md::Material::normal_damping},
+    {"tangential_ratio", &md::Material::tangential_ratio},
+    {"friction", &md::Material::friction},
+    {"wall_tangential_damping", &md::Material::wall_tangential_damping},
+    {"mass", &md::Material::mass},
+    {"gravity", &md::Material::gravity}};
+const std::vector<Attr<md::State>> state_attrs = {
+    {"shape", &md::State::shape}, {"time", &md::State::time}, {"steps", &md::State::steps}};
+const std::vector<Attr<FillProgress>> progress_attrs = {
+    {"phase", &FillProgress::phase},
+    {"dropped", &FillProgress::dropped},
+    {"timeouts", &FillProgress::timeouts},
+    {"steps", &FillProgress::steps},
+    {"time", &FillProgress::time},
+    {"last_drop_time", &FillProgress::last_drop_time},
+    {"relax_start_time", &FillProgress::relax_start_time},
+    {"kinetic_energy", &FillProgress::kinetic_energy},
+    {"max_particle_kinetic_energy", &FillProgress::max_particle_kinetic_energy},
+    {"relaxed", &FillProgress::relaxed},
+    {"max_force_ratio", &FillProgress::max_force_ratio},
+    {"mean_force_ratio", &FillProgress::mean_force_ratio},
+    {"quiet_checks", &FillProgress::quiet_checks},
+    {"quenches", &FillProgress::quenches},
+    {"sleeping", &FillProgress::sleeping, true},
+    {"slept", &FillProgress::slept, true}};
+static_assert(std::is_same_v<std::size_t, std::uint64_t>, "Measurement::particles is stored as a uint64 member");
+const std::vector<Attr<Measurement>> measurement_attrs = {
+    {"half_width", &Measurement::half_width},
+    {"top_height", &Measurement::top_height},
+    {"total_weight", &Measurement::total_weight},
+    {"gamma", &Measurement::gamma},
+    {"packing_fraction", &Measurement::packing_fraction},
+    {"coordination_number", &Measurement::coordination_number},
+    {"coordination_with_walls", &Measurement::coordination_with_walls},
+    {"wall_shear_left", &Measurement::wall_shear_left},
+    {"wall_shear_right", &Measurement::wall_shear_right},
+    {"floor_load", &Measurement::floor_load},
+    {"balance_relative", &Measurement::balance_relative},
+    {"kinetic_energy", &Measurement::kinetic_energy},
+    {"particles", &Measurement::particles}};
+const std::vector<Attr<DimensionlessProfiles>> dimensionless_attrs = {
+    {"half_width", &DimensionlessProfiles::half_width}, {"gamma", &DimensionlessProfiles::gamma}};
+
+void write_provenance(h5::File& f, Provenance p) {
+  if (p.created_utc.empty()) p.created_utc = now_utc();
+  write_attrs(f, "/", p, provenance_attrs);
+}
 
 // Vectors of records stored as one dataset per field: (dataset name, member) tables keep writer and
 // reader in step. Stored element type of a member: enums as their underlying type, std::size_t as
@@ -206,28 +300,13 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     f.write_string("/scene", r.scene_text);
 
     f.create_group("/parameters/fill");
-    for (const auto& d : fill_doubles) f.attr("/parameters/fill", d.name, r.fill.*(d.member));
-    f.attr("/parameters/fill", "particles", std::int64_t(r.fill.particles));
-    f.attr("/parameters/fill", "seed", std::int64_t(r.fill.seed));
-    f.attr("/parameters/fill", "relax_quiet_checks", std::int64_t(r.fill.relax_quiet_checks));
-    f.attr("/parameters/fill", "threads", std::int64_t(r.fill.threads));
-    f.attr("/parameters/fill", "trigger", std::string(trigger_name(r.fill.trigger)));
-    f.attr("/parameters/fill", "random_orientation", std::int64_t(r.fill.random_orientation));
-    f.attr("/parameters/fill", "allow_unstable_time_step", std::int64_t(r.fill.allow_unstable_time_step));
-    f.attr("/parameters/fill", "keep_velocities_at_restart", std::int64_t(r.fill.keep_velocities_at_restart));
-    f.attr("/parameters/fill", "relax_quench", std::int64_t(r.fill.relax_quench));
-    f.attr("/parameters/fill", "sleep", std::int64_t(r.fill.sleep));
-    f.attr("/parameters/fill", "sleep_depth", r.fill.sleep_depth);
-    f.attr("/parameters/fill", "sleep_ke", r.fill.sleep_ke);
-    f.attr("/parameters/fill", "sleep_force_ratio", r.fill.sleep_force_ratio);
+    write_attrs(f, "/parameters/fill", r.fill, fill_attrs);
     f.create_group("/parameters/material");
-    for (const auto& m : material_fields) f.attr("/parameters/material", m.name, r.material.*(m.member));
+    write_attrs(f, "/parameters/material", r.material, material_attrs);
 
     const md::State& s = r.state;
     f.create_group("/state/particles");
-    f.attr("/state", "shape", std::string(s.shape == md::ShapeKind::disk ? "disk" : "ellipse"));
-    f.attr("/state", "time", s.time);
-    f.attr("/state", "steps", std::int64_t(s.steps));
+    write_attrs(f, "/state", s, state_attrs);
     f.attr("/state/particles", "count", std::int64_t(s.particles.size()));
     for (const auto& c : particle_columns) f.write("/state/particles/" + std::string(c.name), s.particles.*(c.member));
     std::vector<std::uint8_t> sleeping = s.sleeping;
@@ -240,24 +319,8 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     for (const auto& c : contact_indices) write_field(f, "/state/contacts/", s.contacts, c);
     for (const auto& c : contact_doubles) write_field(f, "/state/contacts/", s.contacts, c);
 
-    const FillProgress& p = r.progress;
     f.create_group("/progress");
-    f.attr("/progress", "phase", std::string(phase_name(p.phase)));
-    f.attr("/progress", "dropped", std::int64_t(p.dropped));
-    f.attr("/progress", "timeouts", std::int64_t(p.timeouts));
-    f.attr("/progress", "steps", std::int64_t(p.steps));
-    f.attr("/progress", "time", p.time);
-    f.attr("/progress", "last_drop_time", p.last_drop_time);
-    f.attr("/progress", "relax_start_time", p.relax_start_time);
-    f.attr("/progress", "kinetic_energy", p.kinetic_energy);
-    f.attr("/progress", "max_particle_kinetic_energy", p.max_particle_kinetic_energy);
-    f.attr("/progress", "relaxed", std::int64_t(p.relaxed));
-    f.attr("/progress", "max_force_ratio", p.max_force_ratio);
-    f.attr("/progress", "mean_force_ratio", p.mean_force_ratio);
-    f.attr("/progress", "quiet_checks", std::int64_t(p.quiet_checks));
-    f.attr("/progress", "quenches", std::int64_t(p.quenches));
-    f.attr("/progress", "sleeping", std::int64_t(p.sleeping));
-    f.attr("/progress", "slept", std::int64_t(p.slept));
+    write_attrs(f, "/progress", r.progress, progress_attrs);
   });
 }
 
@@ -297,40 +360,14 @@ FillingRecord read_filling(const std::string& path) {
   h5::File f = h5::File::open_read(path);
   check_format(f, "janssen-filling");
   FillingRecord r;
-  r.provenance = read_provenance(f);
+  read_attrs(f, "/", r.provenance, provenance_attrs);
   r.scene_text = f.read_string("/scene");
 
-  for (const auto& d : fill_doubles) r.fill.*(d.member) = f.attr_double("/parameters/fill", d.name);
-  r.fill.particles = std::uint64_t(f.attr_int("/parameters/fill", "particles"));
-  r.fill.seed = std::uint64_t(f.attr_int("/parameters/fill", "seed"));
-  r.fill.relax_quiet_checks = std::uint64_t(f.attr_int("/parameters/fill", "relax_quiet_checks"));
-  r.fill.threads = int(f.attr_int("/parameters/fill", "threads"));
-  const std::string trig = f.attr_string("/parameters/fill", "trigger");
-  bool found = false;
-  for (DropTrigger t : {DropTrigger::mean_kinetic_energy, DropTrigger::max_kinetic_energy,
-                        DropTrigger::last_particle_at_rest})
-    if (trig == trigger_name(t)) r.fill.trigger = t, found = true;
-  if (!found) throw std::runtime_error(path + ": /parameters/fill@trigger = \"" + trig + "\" is not a known trigger");
-  r.fill.random_orientation = f.attr_int("/parameters/fill", "random_orientation") != 0;
-  r.fill.allow_unstable_time_step = f.attr_int("/parameters/fill", "allow_unstable_time_step") != 0;
-  r.fill.keep_velocities_at_restart = f.attr_int("/parameters/fill", "keep_velocities_at_restart") != 0;
-  r.fill.relax_quench = f.attr_int("/parameters/fill", "relax_quench") != 0;
-  // Sleeping keys were added later: files without them filled with sleeping off (the defaults).
-  if (f.has_attr("/parameters/fill", "sleep")) {
-    r.fill.sleep = f.attr_int("/parameters/fill", "sleep") != 0;
-    r.fill.sleep_depth = f.attr_double("/parameters/fill", "sleep_depth");
-    r.fill.sleep_ke = f.attr_double("/parameters/fill", "sleep_ke");
-    r.fill.sleep_force_ratio = f.attr_double("/parameters/fill", "sleep_force_ratio");
-  }
-  for (const auto& m : material_fields) r.material.*(m.member) = f.attr_double("/parameters/material", m.name);
+  read_attrs(f, "/parameters/fill", r.fill, fill_attrs);
+  read_attrs(f, "/parameters/material", r.material, material_attrs);
 
   md::State& s = r.state;
-  const std::string shape = f.attr_string("/state", "shape");
-  if (shape != "disk" && shape != "ellipse")
-    throw std::runtime_error(path + ": /state@shape = \"" + shape + "\" is not disk or ellipse");
-  s.shape = shape == "disk" ? md::ShapeKind::disk : md::ShapeKind::ellipse;
-  s.time = f.attr_double("/state", "time");
-  s.steps = std::uint64_t(f.attr_int("/state", "steps"));
+  read_attrs(f, "/state", s, state_attrs);
   const auto n = std::size_t(f.attr_int("/state/particles", "count"));
   for (const auto& c : particle_columns) {
     s.particles.*(c.member) = f.read_doubles("/state/particles/" + std::string(c.name));
@@ -358,27 +395,7 @@ FillingRecord read_filling(const std::string& path) {
     if (std::uint8_t(s.contacts[k].kind) > 1)
       throw std::runtime_error(path + ": /state/contacts/kind[" + std::to_string(k) + "] is not 0 or 1");
 
-  FillProgress& p = r.progress;
-  const std::string phase = f.attr_string("/progress", "phase");
-  if (phase == "dropping") p.phase = FillPhase::dropping;
-  else if (phase == "relaxing") p.phase = FillPhase::relaxing;
-  else if (phase == "done") p.phase = FillPhase::done;
-  else throw std::runtime_error(path + ": /progress@phase = \"" + phase + "\" is not dropping, relaxing or done");
-  p.dropped = std::uint64_t(f.attr_int("/progress", "dropped"));
-  p.timeouts = std::uint64_t(f.attr_int("/progress", "timeouts"));
-  p.steps = std::uint64_t(f.attr_int("/progress", "steps"));
-  p.time = f.attr_double("/progress", "time");
-  p.last_drop_time = f.attr_double("/progress", "last_drop_time");
-  p.relax_start_time = f.attr_double("/progress", "relax_start_time");
-  p.kinetic_energy = f.attr_double("/progress", "kinetic_energy");
-  p.max_particle_kinetic_energy = f.attr_double("/progress", "max_particle_kinetic_energy");
-  p.relaxed = f.attr_int("/progress", "relaxed") != 0;
-  p.max_force_ratio = f.attr_double("/progress", "max_force_ratio");
-  p.mean_force_ratio = f.attr_double("/progress", "mean_force_ratio");
-  p.quiet_checks = std::uint64_t(f.attr_int("/progress", "quiet_checks"));
-  p.quenches = std::uint64_t(f.attr_int("/progress", "quenches"));
-  if (f.has_attr("/progress", "sleeping")) p.sleeping = std::uint64_t(f.attr_int("/progress", "sleeping"));
-  if (f.has_attr("/progress", "slept")) p.slept = std::uint64_t(f.attr_int("/progress", "slept"));
+  read_attrs(f, "/progress", r.progress, progress_attrs);
   return r;
 }
 
@@ -391,21 +408,7 @@ void write_profiles(const std::string& path, const ProfilesRecord& r) {
     f.write_string("/scene", r.scene_text);
     const Measurement& m = r.measurement;
     f.create_group("/scalars");
-    const std::pair<const char*, double> scalars[] = {
-        {"half_width", m.half_width},
-        {"top_height", m.top_height},
-        {"total_weight", m.total_weight},
-        {"gamma", m.gamma},
-        {"packing_fraction", m.packing_fraction},
-        {"coordination_number", m.coordination_number},
-        {"coordination_with_walls", m.coordination_with_walls},
-        {"wall_shear_left", m.wall_shear_left},
-        {"wall_shear_right", m.wall_shear_right},
-        {"floor_load", m.floor_load},
-        {"balance_relative", m.balance_relative},
-        {"kinetic_energy", m.kinetic_energy}};
-    for (const auto& [name, v] : scalars) f.attr("/scalars", name, v);
-    f.attr("/scalars", "particles", std::int64_t(m.particles));
+    write_attrs(f, "/scalars", m, measurement_attrs);
 
     const std::size_t nw = m.wall_contacts.size();
     std::vector<double> h(nw), d(nw), nf(nw), sf(nw);
@@ -432,8 +435,7 @@ void write_profiles(const std::string& path, const ProfilesRecord& r) {
     const DimensionlessProfiles& dp = r.dimensionless;
     f.create_group("/dimensionless/wall");
     f.create_group("/dimensionless/sections");
-    f.attr("/dimensionless", "half_width", dp.half_width);
-    f.attr("/dimensionless", "gamma", dp.gamma);
+    write_attrs(f, "/dimensionless", dp, dimensionless_attrs);
     std::vector<double> x(dp.wall.size()), n2(dp.wall.size()), s2(dp.wall.size());
     std::vector<std::uint8_t> side2(dp.wall.size());
     for (std::size_t k = 0; k < dp.wall.size(); ++k)
@@ -450,23 +452,11 @@ ProfilesRecord read_profiles(const std::string& path) {
   h5::File f = h5::File::open_read(path);
   check_format(f, "janssen-profiles");
   ProfilesRecord r;
-  r.provenance = read_provenance(f);
+  read_attrs(f, "/", r.provenance, provenance_attrs);
   r.source_filling = f.attr_string("/", "source_filling");
   r.scene_text = f.read_string("/scene");
   Measurement& m = r.measurement;
-  m.half_width = f.attr_double("/scalars", "half_width");
-  m.top_height = f.attr_double("/scalars", "top_height");
-  m.total_weight = f.attr_double("/scalars", "total_weight");
-  m.gamma = f.attr_double("/scalars", "gamma");
-  m.packing_fraction = f.attr_double("/scalars", "packing_fraction");
-  m.coordination_number = f.attr_double("/scalars", "coordination_number");
-  m.coordination_with_walls = f.attr_double("/scalars", "coordination_with_walls");
-  m.wall_shear_left = f.attr_double("/scalars", "wall_shear_left");
-  m.wall_shear_right = f.attr_double("/scalars", "wall_shear_right");
-  m.floor_load = f.attr_double("/scalars", "floor_load");
-  m.balance_relative = f.attr_double("/scalars", "balance_relative");
-  m.kinetic_energy = f.attr_double("/scalars", "kinetic_energy");
-  m.particles = std::size_t(f.attr_int("/scalars", "particles"));
+  read_attrs(f, "/scalars", m, measurement_attrs);
 
   auto differ = [&](const char* group) {
     return std::runtime_error(path + ": datasets of " + group + " differ in length");
@@ -490,8 +480,7 @@ ProfilesRecord read_profiles(const std::string& path) {
   if (slabs.mismatch) throw differ("/love_weber");
 
   DimensionlessProfiles& dp = r.dimensionless;
-  dp.half_width = f.attr_double("/dimensionless", "half_width");
-  dp.gamma = f.attr_double("/dimensionless", "gamma");
+  read_attrs(f, "/dimensionless", dp, dimensionless_attrs);
   const auto x = f.read_doubles("/dimensionless/wall/x"), n2 = f.read_doubles("/dimensionless/wall/normal"),
              s2 = f.read_doubles("/dimensionless/wall/shear");
   const auto side2 = f.read_u8("/dimensionless/wall/side");
