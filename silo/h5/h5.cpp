@@ -88,11 +88,20 @@ void check_seal(const std::string& path) {
                                     "a foreign file, an older janssen file or a damaged first block)");
   std::uint64_t size = 0;
   const std::uint64_t hash = fnv1a64(f, size);
+  size += kSealBytes;
   const std::string expected = block.substr(0, block.find('\0'));
-  const std::string actual = seal_text(size + kSealBytes, hash);
-  if (expected != actual)
-    throw std::runtime_error(path + ": the file is truncated or corrupted (its seal says " + expected.substr(sizeof kSealMagic - 1) +
-                             " but the file has " + actual.substr(sizeof kSealMagic - 1) + ")");
+  if (expected == seal_text(size, hash)) return;
+  unsigned long long sealed_size = 0, sealed_hash = 0;
+  if (std::sscanf(expected.c_str() + sizeof kSealMagic - 1, "size %llu\nfnv1a64 %llx", &sealed_size, &sealed_hash) != 2)
+    throw std::runtime_error(path + ": corrupted: unreadable janssen-h5-seal block");
+  if (size < sealed_size)
+    throw std::runtime_error(path + ": truncated: " + std::to_string(size) + " of " + std::to_string(sealed_size) +
+                             " bytes");
+  if (size > sealed_size)
+    throw std::runtime_error(path + ": corrupted: " + std::to_string(size) + " bytes, the seal says " +
+                             std::to_string(sealed_size));
+  throw std::runtime_error(path + ": corrupted: the FNV-1a checksum of the " + std::to_string(size) +
+                           " bytes differs from the seal's");
 }
 
 }  // namespace

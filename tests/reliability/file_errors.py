@@ -45,9 +45,9 @@ def leftovers(path):
     return [f for f in os.listdir(d) if f == base or f.startswith(base + ".tmp.")] if os.path.isdir(d) else []
 
 
-def expect_error(name, cmd, names, absent=(), unchanged=None, **kw):
-    """cmd must fail, stderr must contain every string of `names`, no file of `absent` may exist
-    (nor its temporary), and the file `unchanged` must keep its bytes."""
+def expect_error(name, cmd, names, absent=(), unchanged=None, one_line=False, **kw):
+    """cmd must fail, stderr must contain every string of `names` (and be one line if one_line), no
+    file of `absent` may exist (nor its temporary), and the file `unchanged` must keep its bytes."""
     global CASES
     if kw.get("as_nobody") and not NOBODY_REACHES_BUILD:
         SKIPPED.append(name)
@@ -63,6 +63,8 @@ def expect_error(name, cmd, names, absent=(), unchanged=None, **kw):
     for n in names:
         if n not in r.stderr:
             problems.append("stderr does not name %s" % n)
+    if one_line and len(r.stderr.strip().splitlines()) != 1:
+        problems.append("stderr has %d lines, expected one" % len(r.stderr.strip().splitlines()))
     for a in absent:
         if leftovers(a):
             problems.append("left %s" % leftovers(a))
@@ -104,6 +106,8 @@ def main():
     data = open(filling, "rb").read()
     truncated = os.path.join(work, "truncated.h5")
     open(truncated, "wb").write(data[: len(data) // 2])
+    cut = "truncated: %d of %d bytes" % (len(data) // 2, len(data))  # the one-line error of a truncated file
+    said = {"truncated": [cut]}
     text = os.path.join(work, "text.h5")
     open(text, "w").write("not an HDF5 file\n")
     for p in os.listdir(work):
@@ -136,7 +140,7 @@ def main():
         ck = o("r.h5.checkpoint")
         shutil.copy(src, ck)
         expect_error("fill --resume: %s checkpoint" % kind, [janssen, "fill", "--scene", small, "--out", o("r.h5"),
-                     "--resume"], [ck], [o("r.h5")], unchanged=ck)
+                     "--resume"], [ck] + said.get(kind, []), [o("r.h5")], unchanged=ck, one_line=kind in said)
         os.remove(ck)
 
     # measure
@@ -149,7 +153,8 @@ def main():
     expect_error("measure: existing output without --force", [janssen, "measure", filling, "--out", exists],
                  [exists, "--force"], unchanged=exists)
     for kind, src in (("truncated", truncated), ("foreign", profiles), ("not HDF5", text)):
-        expect_error("measure: %s input" % kind, [janssen, "measure", src, "--out", o("p.h5")], [src], [o("p.h5")])
+        expect_error("measure: %s input" % kind, [janssen, "measure", src, "--out", o("p.h5")], [src] + said.get(kind, []),
+                     [o("p.h5")], one_line=kind in said)
 
     # estimate
     est = [janssen, "estimate", "--bootstrap-samples", "19", "--wall-csv", os.path.join(csv, "wall.csv"),
@@ -161,7 +166,7 @@ def main():
                  unchanged=exists)
     for kind, src in (("truncated", truncated), ("foreign", filling), ("not HDF5", text)):
         expect_error("estimate --profiles: %s input" % kind, [janssen, "estimate", "--profiles", src, "--json",
-                     o("e.json")], [src], [o("e.json")])
+                     o("e.json")], [src] + said.get(kind, []), [o("e.json")], one_line=kind in said)
 
     # moments
     mom = [janssen, "moments", "--input", points, "--output"]
