@@ -15,6 +15,7 @@
 #include "cli_common.hpp"
 #include "ensemble_analysis.hpp"
 #include "janssen/estimation/comparison.hpp"
+#include "janssen/estimation/ensemble.hpp"
 #include "janssen/silo/measure.hpp"
 #include "janssen/silo/state_io.hpp"
 #include "pipeline_stages.hpp"
@@ -290,7 +291,7 @@ nlohmann::json analyse_study(const StudyInput& in) {
         any = any || std::isfinite(v.back());
       }
       if (q == "I_K_grain" && !any) continue;  // estimates.json without I_K_grain
-      const PooledEstimate p = pooled.count(q) ? pooled[q] : pool_estimates(q, v, s);
+      const PooledEstimate p = pooled.count(q) ? pooled[q] : estimation::pool_estimates(q, v, s);
       pj[q] = {{"value", jnum(p.mean)}, {"se", jnum(p.se)}, {"n", p.n}, {"sd", jnum(p.sd)}};
     }
     lj["pooled"] = pj;
