@@ -67,11 +67,13 @@ void read_realizations(const fs::path& out, const Scene& base, int count, std::v
     estimation::EnsembleMember m;
     m.label = realization_label(i);
     m.estimated = r.estimates.value("termination", std::string("failure")) != "failure";
-    // A filling the Janssen model does not describe (its fit verdict) is flagged, not pooled.
+    // A filling whose S(x) the Janssen model rejects (its fit verdict) is flagged, not pooled. A runaway
+    // fit is not flagged: its alpha and mu_m are undefined (null, so not pooled), its wall statistics
+    // kappa_K, I_K, mu_I are pooled.
     if (r.estimates.contains("janssen_fit") && r.estimates["janssen_fit"].is_object()) {
       const auto& jf = r.estimates["janssen_fit"];
       const std::string verdict = jf.value("verdict", std::string());
-      if (verdict == "rejected" || verdict == "runaway")
+      if (verdict == "rejected")
         m.flagged = "Janssen fit " + verdict + ": " + jf.value("reason", std::string());
     }
     for (const std::string& p : kParameters) {

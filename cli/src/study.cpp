@@ -315,7 +315,8 @@ nlohmann::json analyse_study(const StudyInput& in) {
         a.push_back(ra.count(q) ? ra.at(q) : kNaN);
         b.push_back(rb.count(q) ? rb.at(q) : kNaN);
       }
-      rows.push_back({l, q, estimation::paired_difference(a, b)});
+      const estimation::PairedDifference d = estimation::paired_difference(a, b);
+      if (d.n >= 2) rows.push_back({l, q, d});  // fewer than 2 defined pairs (e.g. runaway fits): no test
     }
   std::vector<double> ps;
   for (const auto& r : rows) ps.push_back(r.d.p);

@@ -56,6 +56,8 @@ def main():
         for q in ["kappa_K", "I_K", "mu_m", "mu_I", "alpha", "walls_share", "packing_fraction", "max_overlap_over_b",
                   "S_floor", "floor_layer_wall_share", "fill_cpu_seconds"]:
             p = lv["pooled"].get(q)
+            if q in ("mu_m", "alpha") and p is not None and p["value"] is None and p["n"] == 0:
+                continue  # every fit of the level ran away: alpha and mu_m undefined (estimates.json null)
             if p is None or not finite(p["value"]) or not finite(p["se"]):
                 fail("level %s: pooled %s not finite: %r" % (lv["name"], q, p))
         if not (0.3 < lv["pooled"]["packing_fraction"]["value"] < 1):
