@@ -3,7 +3,7 @@
 #   ./run.sh test       build and run the test suite (ctest, long validation runs excluded)
 #   ./run.sh pipeline   build and run the main job on the built-in `quick` scene into out/quick/
 #   ./run.sh bench      build and run the benchmark programs (figures for docs/benchmarks.md)
-#   ./run.sh validate   build and run the long validation runs (ctest -L long)
+#   ./run.sh validate   build and run the long validation runs and the browser check (ctest -L 'long|browser')
 #   ./run.sh sanitize   clang-14 ASan+UBSan build (preset sanitize, build-sanitize/), unit tests under it
 #   ./run.sh fuzz       the same build, each libFuzzer target for FUZZ_SECONDS (default 20) and its regressions
 # Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra configure flags).
@@ -12,7 +12,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 
 PACKAGES=(cmake g++ ninja-build pkg-config libeigen3-dev libboost-dev libsundials-dev libgsl-dev libhdf5-dev
           catch2 librandom123-dev libsleef-dev libtomlplusplus-dev libcli11-dev libfmt-dev libbenchmark-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin
-          python3 python3-mpmath python3-matplotlib python3-h5py python3-numpy)
+          python3 python3-mpmath python3-matplotlib python3-h5py python3-numpy
+          python3-dev pybind11-dev python3-pybind11 python3-pytest)  # the Python module (python/, docs/python.md)
+VALIDATE_PACKAGES=(chromium)  # ./run.sh validate: the report in headless Chromium (ctest label browser)
 SANITIZE_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)  # ./run.sh sanitize / fuzz: clang, libFuzzer, OpenMP
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
@@ -49,9 +51,9 @@ case "$cmd" in
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE long "$@"
     ;;
   validate)
-    install_packages "${PACKAGES[@]}" lammps  # lammps: the LAMMPS cross-check (validation/peers/lammps/)
+    install_packages "${PACKAGES[@]}" "${VALIDATE_PACKAGES[@]}" lammps  # lammps: the LAMMPS cross-check (validation/peers/lammps/)
     configure_and_build -DJANSSEN_LONG_TESTS=ON
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -L long "$@"
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -L 'long|browser' "$@"
     ;;
   sanitize)
     install_packages "${PACKAGES[@]}" "${SANITIZE_PACKAGES[@]}"

@@ -1,10 +1,24 @@
 # The command line: the `janssen` executable, its subcommands (src/cmd_<name>.cpp), built-in scenes, report scripts.
 configure_file(src/janssen_version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/janssen_version.hpp @ONLY)
 
-# Command implementations, shared by the `janssen` executable and the tests of tests/cli.
-add_library(janssen_cli STATIC
+# What the command line shares with validate_moments and the Python module (python/): file and
+# number helpers, option checks, the progress reporter, the estimate options and JSON writer, the
+# simulate run and its JSON. No HDF5, MPI or DEM.
+add_library(janssen_cli_support STATIC
   src/cli_common.cpp
+  src/progress.cpp
+  src/estimate_options.cpp
+  src/estimate_json.cpp
+  src/simulate_run.cpp
 )
+target_include_directories(janssen_cli_support PUBLIC src)
+target_link_libraries(janssen_cli_support PUBLIC janssen::core janssen::estimation CLI11::CLI11 fmt::fmt
+)
+janssen_warnings(janssen_cli_support)
+
+# Command implementations, shared by the `janssen` executable and the tests of tests/cli.
+add_library(janssen_cli STATIC)
+target_link_libraries(janssen_cli PUBLIC janssen_cli_support)
 # `janssen moments`
 target_sources(janssen_cli PRIVATE
   src/cmd_moments.cpp
@@ -18,7 +32,6 @@ target_link_libraries(janssen_cli PRIVATE janssen_silo_h5)
 target_sources(janssen_cli PRIVATE
   src/cmd_estimate.cpp
   src/estimate_csv.cpp
-  src/estimate_json.cpp
 )
 # `janssen fill`, `janssen measure`
 target_sources(janssen_cli PRIVATE

@@ -25,10 +25,12 @@ add_subdirectory(cli)          # the command line (janssen subcommands, pipeline
 add_subdirectory(reliability)  # crash and resume, file errors, numerical stress (docs/reliability.md)
 
 # A downstream project: installs this build into a scratch prefix, then configures, builds and
-# runs tests/consumer (whose main.cpp is the README's usage example) with find_package(Janssen).
+# runs tests/consumer (whose main.cpp is the README's usage example) with find_package(Janssen), and
+# imports the installed Python package from the prefix's site-packages.
 add_test(NAME consumer_project_builds_against_installed_tree
   COMMAND ${CMAKE_COMMAND}
     -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DGENERATOR=${CMAKE_GENERATOR}
+    -DPYTHON_MODULE=${JANSSEN_HAVE_PYTHON_MODULE} -DPYTHON_EXECUTABLE=${JANSSEN_PYTHON_EXECUTABLE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer_project_builds_against_installed_tree PROPERTIES LABELS "install" TIMEOUT 600)

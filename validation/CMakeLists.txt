@@ -3,7 +3,7 @@
 # validate_moments
 add_executable(validate_moments src/validate_moments.cpp)
 set_target_properties(validate_moments PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(validate_moments PRIVATE janssen::core Boost::headers CLI11::CLI11 fmt::fmt)
+target_link_libraries(validate_moments PRIVATE janssen::core janssen_cli_support Boost::headers CLI11::CLI11 fmt::fmt)  # progress, option checks
 janssen_warnings(validate_moments)
 if(JANSSEN_BUILD_TESTS)
   add_test(NAME validate_moments_quick COMMAND validate_moments --quick --threads 2)
@@ -17,7 +17,7 @@ endif()
 # validate_estimation: bias and coverage of the section-4 procedure on synthetic silos.
 add_executable(validate_estimation src/validate_estimation.cpp)
 set_target_properties(validate_estimation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_link_libraries(validate_estimation PRIVATE janssen::estimation CLI11::CLI11)
+target_link_libraries(validate_estimation PRIVATE janssen::estimation janssen_cli_support CLI11::CLI11)  # option checks
 janssen_warnings(validate_estimation)
 if(JANSSEN_BUILD_TESTS)
   add_test(NAME validate_estimation_quick COMMAND validate_estimation --quick)

@@ -16,6 +16,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 
 # The paper's Tables 2 and 3 (kappa_K, I_K, mu_m, mu_I by eccentricity e = a/b).
@@ -90,23 +91,63 @@ def gamma_cdf(x, shape, rate):
     return 1 - math.exp(-z + shape * math.log(z) - math.lgamma(shape)) * h
 
 
+NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?( ?± ?[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)?$")
+
+# The page (report.html): at a laptop width the tables take the left column and the filling's tall
+# figures (Fig 1 and the force network) a narrow right column beside them; the other figures
+# follow in a grid, each with its caption under it. Text cells are left-aligned, numbers right.
+STYLE = """
+body{font-family:sans-serif;margin:0 auto;padding:0 16px;max-width:1240px;line-height:1.35;color:#222}
+h1{font-size:1.6em}h2{font-size:1.25em;margin:1.2em 0 .4em}h3{font-size:1.05em}
+p{max-width:60em}
+.top{display:flex;gap:24px;align-items:flex-start}
+.top .tables{flex:1 1 auto;min-width:0}
+.top .side{flex:0 0 260px;display:flex;flex-direction:column;gap:16px;position:sticky;top:8px}
+.side img{width:100%;max-height:92vh;object-fit:contain}
+table{border-collapse:collapse;margin:.3em 0 .8em;max-width:100%}
+td,th{border:1px solid #aaa;padding:2px 6px;text-align:left;vertical-align:top;overflow-wrap:anywhere}
+th{background:#eef1f5}
+td.num,th.num{text-align:right;white-space:nowrap;font-variant-numeric:tabular-nums}
+.figs{display:grid;grid-template-columns:repeat(auto-fill,minmax(360px,1fr));gap:20px}
+figure{margin:0;min-width:0}
+figure img{width:100%;height:auto;display:block;border:1px solid #ddd}
+figcaption{font-size:.9em;color:#444;margin-top:4px}
+pre{white-space:pre-wrap;overflow-wrap:anywhere;background:#f6f6f6;padding:6px}
+@media (max-width:800px){.top{flex-direction:column}.top .side{flex-basis:auto;position:static;width:260px}}
+"""
+
+
+def numeric_cell(text):
+    t = str(text).strip()
+    return t in ("-", "nan", "inf", "-inf") or bool(NUMBER.match(t))
+
+
 class Report:
+    """Collects the report as markdown and HTML. HTML parts before figures_here() form the tables
+    column; figures placed "side" go beside it, the others into the grid at figures_here()."""
+
     def __init__(self, out_dir):
         self.dir = out_dir
         self.md = []
-        self.html = []
+        self.html = []      # the flow before figures_here()
+        self.after = None   # the flow after it (a list once figures_here() was called)
+        self.side = []
+        self.grid = []
+
+    def _out(self):
+        return self.html if self.after is None else self.after
 
     def heading(self, text, level=2):
         self.md.append("#" * level + " " + text + "\n")
-        self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
+        self._out().append(f"<h{level}>{html.escape(text)}</h{level}>")
 
     def para(self, text):
         self.md.append(text + "\n")
-        self.html.append(f"<p>{html.escape(text)}</p>")
+        self._out().append(f"<p>{html.escape(text)}</p>")
 
     def code(self, text):
         self.md.append("```\n" + text + "\n```\n")
-        self.html.append(f"<pre>{html.escape(text)}</pre>")
+        self._out().append(f"<pre>{html.escape(text)}</pre>")
 
     def table(self, header, rows):
         self.md.append("| " + " | ".join(header) + " |")
@@ -114,25 +155,43 @@ class Report:
         for r in rows:
             self.md.append("| " + " | ".join(str(c) for c in r) + " |")
         self.md.append("")
-        cells = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>" for r in rows)
-        self.html.append(f"<table><tr>{cells}</tr>{body}</table>")
+        # A column is numeric when every cell is a number (or "-"): right-aligned, header too.
+        num = [bool(rows) and all(numeric_cell(r[i]) for r in rows if i < len(r)) and
+               any(str(r[i]).strip() != "-" for r in rows if i < len(r)) for i in range(len(header))]
+        cls = lambda i: ' class="num"' if i < len(num) and num[i] else ""
+        cells = "".join(f"<th{cls(i)}>{html.escape(h)}</th>" for i, h in enumerate(header))
+        body = "".join("<tr>" + "".join(f"<td{cls(i)}>{html.escape(str(c))}</td>" for i, c in enumerate(r)) + "</tr>"
+                       for r in rows)
+        self._out().append(f"<table><tr>{cells}</tr>{body}</table>")
 
-    def figure(self, name, caption):
+    def figures_here(self, title="Figures"):
+        self.md.append("## " + title + "\n")
+        self.figures_title = title
+        self.after = []
+
+    def figure(self, name, caption, side=False):
         path = os.path.join(self.dir, name)
         self.md.append(f"![{caption}]({name})\n")
         with open(path, "rb") as f:
             data = base64.b64encode(f.read()).decode()
-        self.html.append(f'<figure><img src="data:image/png;base64,{data}" alt="{html.escape(caption)}">'
-                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+        (self.side if side else self.grid).append(
+            f'<figure><img src="data:image/png;base64,{data}" alt="{html.escape(caption)}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
 
     def write(self, title):
         md_text = "# " + title + "\n\n" + "\n".join(self.md)
-        style = ("body{font-family:sans-serif;max-width:60em;margin:auto}table{border-collapse:collapse}"
-                 "td,th{border:1px solid #999;padding:2px 6px;text-align:right}img{max-width:100%}")
-        html_text = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-                     f"<style>{style}</style></head><body><h1>{html.escape(title)}</h1>" + "\n".join(self.html) +
-                     "</body></html>\n")
+        body = [f"<h1>{html.escape(title)}</h1>",
+                '<div class="top"><div class="tables">' + "\n".join(self.html) + "</div>" +
+                ('<aside class="side">' + "\n".join(self.side) + "</aside>" if self.side else "") + "</div>"]
+        if self.after is not None:
+            body.append(f"<h2>{html.escape(self.figures_title)}</h2>")
+            if self.grid:
+                body.append('<div class="figs">' + "\n".join(self.grid) + "</div>")
+            body += self.after
+        html_text = (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+                     f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
+                     f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>" +
+                     "\n".join(body) + "</body></html>\n")
         for name, text in (("report.md", md_text), ("report.html", html_text)):
             tmp = os.path.join(self.dir, name + ".tmp")
             with open(tmp, "w") as f:
@@ -453,13 +512,13 @@ def main():
                f"residual sd {fmt(jf.get('residual_sd'))}, GSL {jf.get('gsl_status')} ({jf.get('stop_reason')}); "
                f"deterministic Janssen kappa = 1/alpha = {fmt(jf.get('kappa_deterministic'))}.")
 
-    r.heading("Figures")
+    r.figures_here("Figures")
     try:
         figs = make_figures(d, est, fill)
         parts = read_csv(os.path.join(d, "particles.csv"))
         figs += stress_field_figures(d, max(column(parts, "y")) + 1 if parts else 1)
         for name, caption in figs:
-            r.figure(name, caption)
+            r.figure(name, caption, side=name in ("fig1_filling.png", "fig_force_network.png"))
     except ImportError as exc:
         r.para(f"Figures were not drawn: matplotlib could not be imported ({exc}). Install python3-matplotlib.")
 

@@ -30,6 +30,7 @@
 #include "ensemble_analysis.hpp"
 #include "ensemble_mpi.hpp"
 #include "janssen_version.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 
 extern char** environ;
@@ -47,7 +48,7 @@ struct EnsembleArgs {
   int jobs = 1;
   int threads = 1;
   double checkpoint_every = 30;
-  bool force = false;
+  bool force = false, quiet = false;
 };
 
 // The figure script: $JANSSEN_ENSEMBLE_SCRIPT, else the installed copy beside the executable
@@ -129,7 +130,14 @@ void run_ensemble(const EnsembleArgs& a) {
   MpiSession mpi(mpi_wanted());
   const fs::path out(a.out);
   create_folders_on_rank_0(mpi, {out / "realizations"}, "--out " + a.out);
-  const auto log = serialised_stdout_log();
+  const std::vector<int> mine = realizations_of_rank(a.realizations, mpi.rank(), mpi.size());
+  ProgressReporter progress(mpi.size() > 1 ? fmt::format("janssen ensemble [rank {}]", mpi.rank()) : "janssen ensemble",
+                            "realizations", double(mine.size()), progress_settings(a.quiet));
+  const auto stdout_log = serialised_stdout_log();
+  const auto log = [&](const std::string& line) {
+    progress.suspend();
+    stdout_log(line);
+  };
   EnsembleRunOptions opt;
   opt.out = out;
   opt.jobs = a.jobs;
@@ -137,11 +145,14 @@ void run_ensemble(const EnsembleArgs& a) {
   opt.checkpoint_every = a.checkpoint_every;
   opt.force = a.force;
   if (mpi.size() > 1) opt.log_prefix = fmt::format("[rank {}] ", mpi.rank());
+  TaskBoard board(progress);  // realizations ended out of this rank's, and the running ones' stages
+  opt.on_progress = [&board](const std::string& who, const std::string& stage) { board.stage(who, stage); };
   if (mpi.rank() == 0)
     log(fmt::format("janssen ensemble: scene {}, {} realizations, {} at a time{}, into {}", base.name, a.realizations, a.jobs,
                     mpi.size() > 1 ? fmt::format(" on each of {} MPI ranks ({})", mpi.size(), mpi.library_version()) : "",
                     out.string()));
-  const auto outcomes = run_realizations(base, realizations_of_rank(a.realizations, mpi.rank(), mpi.size()), opt, log);
+  const auto outcomes = run_realizations(base, mine, opt, log);
+  progress.finish();
   long long failed = 0;
   for (const auto& o : outcomes) failed += o.ok ? 0 : 1;
   const long long total_failed = mpi.sum(failed);
@@ -184,16 +195,17 @@ void register_ensemble(CLI::App& app) {
   cmd->add_option("--realizations", args->realizations, "number R of fillings (realization i has a seed derived from "
                                                         "the scene's seed and i)")
       ->required()
-      ->check(CLI::Range(1, 9999));
+      ->check(check_option::integer_range(1, 9999));
   cmd->add_option("--out", args->out, "output folder (on a file system every MPI rank sees)")->required();
   cmd->add_option("--jobs", args->jobs, "fillings run at a time on this machine (per MPI rank; default 1)")
-      ->check(CLI::Range(1, 256));
-  cmd->add_option("--threads", args->threads, "OpenMP threads of each filling (default 1)")->check(CLI::PositiveNumber);
+      ->check(check_option::integer_range(1, 256));
+  cmd->add_option("--threads", args->threads, "OpenMP threads of each filling (default 1)")->check(check_option::integer_at_least(1));
   cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(check_option::nonnegative());
   cmd->add_flag("--force", args->force, "redo every realization even when it is up to date");
   cmd->add_option("--set", args->sets,
                   "KEY=VALUE: override a scene key by its dotted TOML path (repeatable; checked as a scene file is)");
+  add_quiet_flag(cmd, args->quiet);
   cmd->callback([args] { run_ensemble(*args); });
 }
 

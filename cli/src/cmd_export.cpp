@@ -264,7 +264,7 @@ void run_export(const ExportArgs& args) {
 void register_export(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = app.add_subcommand("export", "write a filling.h5 for ParaView (vtk), OVITO (xyz) or LAMMPS tools (lammps-dump)");
-  cmd->add_option("filling", args->filling, "a filling.h5 (janssen fill or import-lammps)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("filling", args->filling, "a filling.h5 (janssen fill or import-lammps)")->required()->check(check_option::existing_file());
   cmd->add_option("--format", args->format, "vtk (.vtp XML PolyData), xyz (extended XYZ) or lammps-dump (dump custom)")
       ->required();
   cmd->add_option("--out", args->out, "output file")->required();

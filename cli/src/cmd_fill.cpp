@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "janssen/silo/state_io.hpp"
 #include "janssen_version.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 
 namespace janssen::cli {
@@ -30,18 +31,12 @@ namespace {
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal = sig; }
 
-std::string eta_text(double seconds) {
-  if (!(seconds >= 0) || seconds > 1e7) return "?";
-  const long s = long(seconds + 0.5);
-  return s >= 3600 ? fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60) : fmt::format("{}m{:02d}s", s / 60, s % 60);
-}
-
 struct FillArgs {
   std::string scene, out;
   std::vector<std::string> sets;  // --set KEY=VALUE
   int threads = 1;
   double checkpoint_every = -1;  // < 0: the scene's output.checkpoint_every
-  bool resume = false, force = false;
+  bool resume = false, force = false, quiet = false;
 };
 
 void run_fill(const FillArgs& args, const std::string& command_line) {
@@ -100,7 +95,8 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::uint64_t dropped0 = fill.progress().dropped;
-  double last_print = -1, last_checkpoint = 0;
+  double last_checkpoint = 0;
+  ProgressReporter progress("janssen fill", "particles dropped", double(fill_opt.particles), progress_settings(args.quiet));
   g_signal = 0;
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
@@ -108,20 +104,17 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   try {
     done = fill.run([&](const silo::FillProgress& p) {
       const double now = elapsed();
-      if (tty && (now - last_print >= 0.5 || p.phase == silo::FillPhase::done)) {
-        last_print = now;
-        // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2);
-        // with sleeping on the cost per step is bounded, remaining ~ (N - n)/(n - n0).
-        const double n = double(p.dropped), N = double(fill_opt.particles), n0 = double(dropped0);
-        const double eta = n <= n0 ? -1  // unknown yet
-                           : fill_opt.sleep ? now * (N - n) / (n - n0) : now * (N * N - n * n) / (n * n - n0 * n0);
-        const char* phase = p.phase == silo::FillPhase::dropping ? "filling" : p.phase == silo::FillPhase::relaxing ? "relaxing" : "done";
-        std::fprintf(stderr, "\r%-8s dropped %llu/%llu  asleep %llu  t_sim %.3f s  KE %.3e J  max KE_i %.2e J  mean F_i/mg %.1e  wall %s  left %s   ",
-                     phase, (unsigned long long)p.dropped, (unsigned long long)fill_opt.particles,
-                     (unsigned long long)p.sleeping, p.time,
-                     p.kinetic_energy, p.max_particle_kinetic_energy, p.mean_force_ratio, eta_text(now).c_str(),
-                     p.phase == silo::FillPhase::dropping ? eta_text(eta).c_str() : "-");
-      }
+      // Drop cost grows like n (steps per drop ~ const, cost per step ~ n): remaining ~ (N^2 - n^2)/(n^2 - n0^2);
+      // with sleeping on the cost per step is bounded, remaining ~ (N - n)/(n - n0).
+      const double n = double(p.dropped), N = double(fill_opt.particles), n0 = double(dropped0);
+      const bool meaningful = n - n0 >= std::max(1.0, 0.02 * (N - n0)) && now >= 2;
+      const double eta = p.phase != silo::FillPhase::dropping || !meaningful ? -1
+                         : fill_opt.sleep ? now * (N - n) / (n - n0) : now * (N * N - n * n) / (n * n - n0 * n0);
+      const char* phase = p.phase == silo::FillPhase::dropping ? "filling" : p.phase == silo::FillPhase::relaxing ? "relaxing" : "done";
+      progress.update(n, fmt::format("{}, asleep {}, t_sim {:.3f} s, KE {:.3e} J, max KE_i {:.2e} J, mean F_i/mg {:.1e}",
+                                     phase, p.sleeping, p.time, p.kinetic_energy, p.max_particle_kinetic_energy,
+                                     p.mean_force_ratio),
+                      eta);
       if (g_signal != 0) return false;
       if (every > 0 && now - last_checkpoint >= every) {
         silo::write_filling(checkpoint, record());
@@ -132,12 +125,12 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   } catch (...) {
     std::signal(SIGINT, old_int);
     std::signal(SIGTERM, old_term);
-    if (tty) std::fprintf(stderr, "\n");
+    progress.finish();
     throw;
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
-  if (tty) std::fprintf(stderr, "\n");
+  progress.finish();
   if (!done) {
     silo::write_filling(checkpoint, record());
     throw std::runtime_error(fmt::format("interrupted by signal {} after {} of {} drops; checkpoint written to {}; "
@@ -147,7 +140,7 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   silo::write_filling(args.out, record());
   fs::remove(checkpoint, ec);
   const auto& p = fill.progress();
-  if (tty || !p.relaxed)
+  if ((tty && !args.quiet) || !p.relaxed)
     std::fprintf(stderr, "janssen fill: %s: %llu particles, %.3f s simulated, %llu steps, %llu timeouts, KE %.3e J, %s, %.1f s wall\n",
                  args.out.c_str(), (unsigned long long)p.dropped, p.time, (unsigned long long)p.steps,
                  (unsigned long long)p.timeouts, p.kinetic_energy,
@@ -165,15 +158,16 @@ void register_fill(CLI::App& app) {
     return s;
   }() + ") or a TOML scene file")->required();
   cmd->add_option("--out", args->out, "output filling.h5")->required();
-  cmd->add_option("--threads", args->threads, "OpenMP threads of the force loop (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args->threads, "OpenMP threads of the force loop (default 1)")->check(check_option::integer_at_least(1));
   cmd->add_option("--checkpoint-every", args->checkpoint_every,
                   "wall seconds between checkpoints to <out>.checkpoint (0 = none; default: the scene's output.checkpoint_every)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(check_option::nonnegative());
   cmd->add_flag("--resume", args->resume, "continue from <out>.checkpoint");
   cmd->add_flag("--force", args->force, "overwrite an existing output (and ignore an old checkpoint)");
   cmd->add_option("--set", args->sets,
                   "KEY=VALUE: override a scene key by its dotted TOML path (e.g. engine.integrator=explicit_euler; "
                   "repeatable; checked as a scene file is; the effective scene is stored in the output)");
+  add_quiet_flag(cmd, args->quiet);
   cmd->callback([args] {
     const FillArgs& a = *args;
     std::string line = "janssen fill --scene " + a.scene + " --out " + a.out + " --threads " + std::to_string(a.threads);

@@ -225,10 +225,10 @@ void register_import_lammps(CLI::App& app) {
   auto args = std::make_shared<ImportArgs>();
   CLI::App* cmd = app.add_subcommand("import-lammps", "turn a settled LAMMPS disk silo (dump custom + dump local) into a filling.h5");
   cmd->add_option("--atoms", args->atoms, "dump custom: id x y radius mass [vx vy omegaz] (and the wall columns f_side[1..3] f_floor[1..3])")
-      ->required()->check(CLI::ExistingFile);
+      ->required()->check(check_option::existing_file());
   cmd->add_option("--pairs", args->pairs, "dump local: c_pairid[1..2] c_pairforce[1..5] (property/local patom1 patom2; pair/local dist fx fy p1 p2)")
-      ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--walls", args->walls, "dump custom with id and the wall columns, when they are not in --atoms")->check(CLI::ExistingFile);
+      ->required()->check(check_option::existing_file());
+  cmd->add_option("--walls", args->walls, "dump custom with id and the wall columns, when they are not in --atoms")->check(check_option::existing_file());
   cmd->add_option("--width", args->width, "silo width 2R [m]")->required();
   cmd->add_option("--x-left", args->x_left, "x of the left wall in the dump [m] (default -width/2)");
   cmd->add_option("--floor", args->floor, "y of the floor in the dump [m]")->capture_default_str();

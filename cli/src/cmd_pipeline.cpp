@@ -31,6 +31,7 @@
 #include "janssen/noise_parameters.hpp"
 #include "janssen_version.hpp"
 #include "pipeline_stages.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 #include "stages.hpp"
 
@@ -44,9 +45,12 @@ struct PipelineArgs {
   std::string scene, out;
   std::vector<std::string> sets;  // --set KEY=VALUE
   int threads = 1;
-  bool force = false;
+  bool force = false, quiet = false;
   double checkpoint_every = 30;
 };
+
+// Stages of one scene (fill, measure, estimate, predict, report), for the progress line.
+constexpr int kStagesPerScene = 5;
 
 void write_text(const fs::path& path, const std::function<void(std::ostream&)>& body) {
   write_file_atomically(path, true, body);
@@ -205,7 +209,9 @@ void write_predictions(const fs::path& dir) {
   });
 }
 
-void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& scene_arg) {
+// `progress` counts stages over every scene of the run; stages_before = stages of earlier scenes.
+void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& scene_arg, ProgressReporter& progress,
+             int stages_before) {
   const std::vector<SceneOverride> overrides = parse_overrides(args.sets);
   const Scene scene = load_scene(scene_arg, overrides);
   fs::create_directories(dir);
@@ -213,8 +219,18 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
   std::string command = "janssen pipeline --scene " + shell_quote(scene_arg) + " --out " + shell_quote(dir.string()) +
                         " --threads " + std::to_string(args.threads);
   for (const auto& o : overrides) command += " --set " + shell_quote(o.text());
-  StageRunner stages(dir, args.force, [&](const std::string& line) { std::cout << "[" << scene.name << "] " << line << "\n" << std::flush; });
+  StageRunner stages(dir, args.force, [&](const std::string& line) {
+    progress.suspend();
+    std::cout << "[" << scene.name << "] " << line << "\n" << std::flush;
+  });
   stages.set_command(command);
+  int stages_done = 0;
+  stages.set_on_stage([&](const std::string& name, bool finished) {
+    stages_done += finished ? 1 : 0;
+    if (!finished && name == "fill") return;  // the child `janssen fill` draws its own progress line
+    progress.update(stages_before + stages_done,
+                    "[" + scene.name + "] " + (finished ? "stage " + name + " finished" : "stage " + name + " running"));
+  });
   const fs::path estimates = dir / "estimates.json";
   InterruptGuard guard;  // a signal reaches the running stage (which checkpoints), then this run stops
 
@@ -226,6 +242,7 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
   fo.threads = args.threads;
   fo.checkpoint_every = args.checkpoint_every;
   fo.force = args.force;
+  fo.quiet = args.quiet;
   fo.measure_outputs = {dir / "particles.csv", dir / "forces.csv", dir / "filling.json"};
   if (scene.measure_stress_field) fo.measure_outputs.push_back(dir / "stress_field.csv");  // [measure] stress_field = true
   fo.half_width = scene.fill.half_width;
@@ -233,7 +250,10 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
   fo.after_measure = [&] { export_filling(dir, scene, command); };
   fo.estimate_outputs = {dir / "windows.csv", dir / "curves.csv"};
   fo.after_estimate = [&] { export_moving_averages(dir); };
-  run_filling_stages(stages, fo, [&](const std::string& line) { std::cout << "[" << scene.name << "] " << line << "\n"; });
+  run_filling_stages(stages, fo, [&](const std::string& line) {
+    progress.suspend();
+    std::cout << "[" << scene.name << "] " << line << "\n";
+  });
 
   stages.run("predict", Fingerprint().add(version).add_file(estimates).add_file(dir / "section.csv").hex(),
              {dir / "predictions.csv"}, [&] { write_predictions(dir); });
@@ -249,6 +269,7 @@ void run_one(const PipelineArgs& args, const fs::path& dir, const std::string& s
              {dir / "report.md", dir / "report.html"},
              [&] { run_child({"/usr/bin/python3", report_script().string(), dir.string()}); });
   if (interrupted()) throw std::runtime_error("interrupted by signal " + std::to_string(interrupt_signal()));
+  progress.suspend();
   std::cout << "[" << scene.name << "] report: " << (dir / "report.md").string() << "\n";
 }
 
@@ -271,7 +292,11 @@ void run_scene_list(const PipelineArgs& args, const std::vector<std::string>& sc
     dirs.push_back(dir);
   }
   for (const auto& name : scenes) load_scene(name, parse_overrides(args.sets));  // every scene valid before any output
-  for (std::size_t i = 0; i < scenes.size(); ++i) run_one(args, dirs[i], scenes[i]);
+  ProgressReporter progress("janssen pipeline", "stages", double(kStagesPerScene * scenes.size()),
+                            progress_settings(args.quiet));
+  progress.set_unequal_steps();
+  for (std::size_t i = 0; i < scenes.size(); ++i) run_one(args, dirs[i], scenes[i], progress, kStagesPerScene * int(i));
+  progress.finish();
   const double na = std::nan("");
   auto cell = [](double v, double se) {
     if (!std::isfinite(v)) return std::string("-");
@@ -318,13 +343,14 @@ void add_pipeline_command(CLI::App& app) {
                   "or paper-all (the six paper scenes)")
       ->required();
   cmd->add_option("--out", args->out, "output folder")->required();
-  cmd->add_option("--threads", args->threads, "OpenMP threads of the DEM force loop (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args->threads, "OpenMP threads of the DEM force loop (default 1)")->check(check_option::integer_at_least(1));
   cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(check_option::nonnegative());
   cmd->add_flag("--force", args->force, "redo every stage even when its outputs are up to date");
   cmd->add_option("--set", args->sets,
                   "KEY=VALUE: override a scene key by its dotted TOML path (e.g. time_step.fill=1e-4; repeatable; "
                   "docs/cli.md lists the keys)");
+  add_quiet_flag(cmd, args->quiet);
   cmd->callback([args] {
     if (args->scene == "paper-all") {
       run_scene_list(*args, {"paper-e1.00", "paper-e1.04", "paper-e1.21", "paper-e2.25", "paper-e3.00", "paper-e4.00"});
@@ -337,7 +363,10 @@ void add_pipeline_command(CLI::App& app) {
       }
       run_scene_list(*args, scenes);
     } else {
-      run_one(*args, args->out, args->scene);
+      ProgressReporter progress("janssen pipeline", "stages", kStagesPerScene, progress_settings(args->quiet));
+      progress.set_unequal_steps();
+      run_one(*args, args->out, args->scene, progress, 0);
+      progress.finish();
     }
   });
 }

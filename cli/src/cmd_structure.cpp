@@ -62,7 +62,7 @@ void run_structure(const StructureArgs& args) {
 void register_structure(CLI::App& app) {
   auto args = std::make_shared<StructureArgs>();
   CLI::App* cmd = app.add_subcommand("structure", "crystallisation of a filling: psi6 and the share of 6-coordinated particles");
-  cmd->add_option("filling", args->filling, "a filling.h5")->required()->check(CLI::ExistingFile);
+  cmd->add_option("filling", args->filling, "a filling.h5")->required()->check(check_option::existing_file());
   cmd->add_option("--json", args->json, "also write the figures to this JSON file");
   cmd->add_option("--cutoff", args->cutoff, "neighbour cutoff in units of the touching distance, in (1, sqrt 2)")->capture_default_str();
   cmd->add_flag("--force", args->force, "overwrite an existing JSON file");

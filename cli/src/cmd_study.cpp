@@ -22,6 +22,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "commands.hpp"
 #include "ensemble.hpp"
 #include "ensemble_mpi.hpp"
@@ -40,7 +41,7 @@ struct StudyArgs {
   std::vector<std::string> vary, sets;
   int realizations = 0, jobs = 1, threads = 1;
   double checkpoint_every = 30;
-  bool force = false, retry_failed = false;
+  bool force = false, retry_failed = false, quiet = false;
 };
 
 // The figure script: $JANSSEN_STUDY_SCRIPT, else the installed copy beside the executable, else the source tree's.
@@ -113,7 +114,15 @@ void run_study(const StudyArgs& a) {
   std::vector<fs::path> folders;
   for (const auto& level : in.levels) folders.push_back(out / "levels" / level.folder / "realizations");
   create_folders_on_rank_0(mpi, folders, "--out " + a.out);
-  const auto log = serialised_stdout_log();
+  std::size_t mine = 0;  // tasks of this rank
+  for (std::size_t k = 0; k < std::size_t(a.realizations) * in.levels.size(); ++k) mine += int(k) % mpi.size() == mpi.rank();
+  ProgressReporter progress(mpi.size() > 1 ? fmt::format("janssen study [rank {}]", mpi.rank()) : "janssen study",
+                            "realizations", double(mine), progress_settings(a.quiet));
+  const auto stdout_log = serialised_stdout_log();
+  const auto log = [&](const std::string& line) {
+    progress.suspend();
+    stdout_log(line);
+  };
   // Realization-major order: r0 of every level, then r1, ...; task k runs on rank k mod P.
   std::vector<RealizationTask> tasks;
   std::vector<std::string> task_levels;
@@ -138,7 +147,10 @@ void run_study(const StudyArgs& a) {
     log(fmt::format("janssen study: scene {}, {} levels ({}), {} realizations each, {} at a time{}, into {}",
                     in.scene_name, in.levels.size(), a.design, a.realizations, a.jobs,
                     mpi.size() > 1 ? fmt::format(" on each of {} MPI ranks", mpi.size()) : "", out.string()));
+  TaskBoard board(progress);  // realizations ended out of this rank's, and the running ones' stages
+  opt.on_progress = [&board](const std::string& who, const std::string& stage) { board.stage(who, stage); };
   const std::vector<RealizationOutcome> outcomes = run_realization_tasks(tasks, opt, log);
+  progress.finish();
   long long failed = 0;
   for (const auto& o : outcomes) failed += o.ok ? 0 : 1;
   const long long interrupted_ranks = mpi.sum(ensemble_interrupted() ? 1 : 0);
@@ -201,13 +213,14 @@ void register_study(CLI::App& app) {
   cmd->add_option("--set", args->sets, "KEY=VALUE: a scene override applied at every level (repeatable)");
   cmd->add_option("--realizations", args->realizations, "realizations R per level (the same seeds at every level)")
       ->required()
-      ->check(CLI::Range(1, 9999));
+      ->check(check_option::integer_range(1, 9999));
   cmd->add_option("--out", args->out, "output folder (on a file system every MPI rank sees)")->required();
-  cmd->add_option("--jobs", args->jobs, "fillings run at a time (per MPI rank; default 1)")->check(CLI::Range(1, 256));
-  cmd->add_option("--threads", args->threads, "OpenMP threads of each filling (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", args->jobs, "fillings run at a time (per MPI rank; default 1)")->check(check_option::integer_range(1, 256));
+  cmd->add_option("--threads", args->threads, "OpenMP threads of each filling (default 1)")->check(check_option::integer_at_least(1));
   cmd->add_option("--checkpoint-every", args->checkpoint_every, "wall seconds between fill checkpoints (default 30)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(check_option::nonnegative());
   cmd->add_flag("--force", args->force, "redo every realization even when it is up to date");
+  add_quiet_flag(cmd, args->quiet);
   cmd->add_flag("--retry-failed", args->retry_failed, "redo the realizations that failed in an earlier run");
   cmd->callback([args] { run_study(*args); });
 }

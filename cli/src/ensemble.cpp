@@ -138,6 +138,10 @@ RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions
     // rewrite only when it differs, so the fill's fingerprint and checkpoint stay valid
     if (read_text(scene_file) != text) write_file_atomically(scene_file, true, [&](std::ostream& o) { o << text; });
     StageRunner stages(dir, opt.force, say);
+    if (opt.on_progress)
+      stages.set_on_stage([&](const std::string& name, bool finished) {
+        if (!finished) opt.on_progress(task.log_prefix + label, name);
+      });
     stages.set_command("janssen ensemble (realization " + std::to_string(index) + ")");
     FillingStageOptions fo;
     fo.dir = dir;
@@ -215,6 +219,7 @@ std::vector<RealizationOutcome> run_realization_tasks(const std::vector<Realizat
         continue;
       }
       outcomes[k] = run_one(tasks[k], opt, log);
+      if (opt.on_progress) opt.on_progress(tasks[k].log_prefix + realization_label(tasks[k].index), "");
     }
   };
   const int workers = std::min<int>(opt.jobs, int(tasks.size()));

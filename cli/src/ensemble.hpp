@@ -46,6 +46,10 @@ struct EnsembleRunOptions {
   double checkpoint_every = 30;    // wall seconds between fill checkpoints (>= 0)
   bool force = false;              // redo every stage
   std::string log_prefix;          // e.g. "[rank 1] "
+  // Progress hook, called from the worker threads: (who, stage) when a stage of a realization
+  // starts, (who, "") when it ended (done or failed); who = the task's log prefix and its label
+  // ("r0003", "[level] r0003"). Empty: none.
+  std::function<void(const std::string& who, const std::string& stage)> on_progress;
   // true: a realization that fails (not by a signal) writes rNNNN/failed.json (message and the fill
   // fingerprint), and a rerun reports it as failed without redoing it unless its scene changed or
   // `force` / `retry_failed` (janssen study: a blow-up is a result of its level)

@@ -144,56 +144,7 @@ janssen::estimation::CrossSections read_section_csv(const std::filesystem::path&
   return s;
 }
 
-namespace {
-
-double parse_number(const std::string& text, const std::string& option, const std::string& whole) {
-  const std::string s = trim(text);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
-    throw std::invalid_argument(option + " " + whole + ": '" + s + "' is not a finite number");
-  return v;
-}
-
-}  // namespace
-
-std::vector<double> parse_h_grid(const std::string& text, const std::string& option) {
-  std::vector<double> grid;
-  if (text.find(':') != std::string::npos) {
-    std::vector<std::string> parts;
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t c = text.find(':', start);
-      parts.push_back(text.substr(start, c == std::string::npos ? std::string::npos : c - start));
-      if (c == std::string::npos) break;
-      start = c + 1;
-    }
-    if (parts.size() != 3) throw std::invalid_argument(option + " " + text + ": expected start:stop:step");
-    const double a = parse_number(parts[0], option, text), b = parse_number(parts[1], option, text),
-                 step = parse_number(parts[2], option, text);
-    if (!(a > 0 && b >= a && step > 0))
-      throw std::invalid_argument(option + " " + text + ": expected 0 < start <= stop and step > 0");
-    const auto n = static_cast<long>(std::floor((b - a) / step * (1 + 1e-9) + 1e-9));
-    if (n > 100000) throw std::invalid_argument(option + " " + text + ": more than 100000 grid points");
-    for (long i = 0; i <= n; ++i) grid.push_back(a + static_cast<double>(i) * step);
-  } else {
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t c = text.find(',', start);
-      grid.push_back(parse_number(text.substr(start, c == std::string::npos ? std::string::npos : c - start), option, text));
-      if (c == std::string::npos) break;
-      start = c + 1;
-    }
-  }
-  return grid;
-}
-
-std::vector<double> parse_pair(const std::string& text, const std::string& option) {
-  const std::size_t c = text.find(',');
-  if (c == std::string::npos || text.find(',', c + 1) != std::string::npos)
-    throw std::invalid_argument(option + " " + text + ": expected two numbers lo,hi");
-  return {parse_number(text.substr(0, c), option, text), parse_number(text.substr(c + 1), option, text)};
-}
+// parse_h_grid and parse_pair are defined in estimate_options.cpp (no HDF5 there).
 
 EstimationInput read_profiles_input(const std::filesystem::path& path) {
   const janssen::silo::ProfilesRecord prof = janssen::silo::read_profiles(path.string());

@@ -68,6 +68,7 @@ void StageRunner::run(const std::string& name, const std::string& fingerprint, c
     it->second.status = "up to date";
     log_("stage " + name + ": up to date, not redone (outputs match their inputs; --force redoes it)");
     save();
+    if (on_stage_) on_stage_(name, true);
     return;
   }
   log_("stage " + name + ": running");
@@ -75,6 +76,7 @@ void StageRunner::run(const std::string& name, const std::string& fingerprint, c
   cpu_ = !force_ && it != records_.end() && it->second.status == "failed" && it->second.fingerprint == fingerprint
              ? it->second.cpu_seconds
              : 0;
+  if (on_stage_) on_stage_(name, false);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     body();
@@ -89,6 +91,7 @@ void StageRunner::run(const std::string& name, const std::string& fingerprint, c
   std::snprintf(secs, sizeof secs, "%.2f", s);
   log_("stage " + name + ": done in " + secs + " s");
   save();
+  if (on_stage_) on_stage_(name, true);
 }
 
 void StageRunner::save() const {

@@ -41,6 +41,9 @@ class StageRunner {
            const std::function<void()>& body);
 
   void set_command(std::string command) { command_ = std::move(command); }
+  // Called when a stage starts running (finished = false, after its "running" log line) and when it
+  // is done or found up to date (finished = true): the progress reporter's hook.
+  void set_on_stage(std::function<void(const std::string& name, bool finished)> f) { on_stage_ = std::move(f); }
   // Adds CPU seconds (e.g. of a child process) to the stage that is running.
   void charge_cpu(double seconds) { cpu_ += seconds; }
   const std::map<std::string, StageRecord>& records() const { return records_; }
@@ -53,6 +56,7 @@ class StageRunner {
   std::map<std::string, StageRecord> records_;
   std::vector<std::string> order_;
   std::string command_;
+  std::function<void(const std::string&, bool)> on_stage_;
   double cpu_ = 0;
 };
 

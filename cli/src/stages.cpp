@@ -156,6 +156,7 @@ void run_filling_stages(StageRunner& stages, const FillingStageOptions& o,
                                  format_double(o.checkpoint_every), std::string("--force")})
       argv.push_back(a);
     if (resume) argv.push_back("--resume");
+    if (o.quiet) argv.push_back("--quiet");
     double cpu = 0;
     try {
       run_child(argv, o.log, &cpu);

@@ -55,6 +55,7 @@ struct FillingStageOptions {
   bool force = false;                    // redo every stage
   double half_width = 0, ab = 0;         // R [m] and a b [m^2] for I_K_grain = I_K R / sqrt(a b) (0: not passed)
   std::filesystem::path log;             // children's output ("" = this process's)
+  bool quiet = false;                    // the fill child without progress lines (--quiet)
   // true: a failing `janssen estimate` is a result, written to estimates.json as
   // {"termination": "failure", "message": ...}; false: it fails the stage.
   bool estimate_failure_is_result = false;

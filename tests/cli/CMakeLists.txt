@@ -96,3 +96,20 @@ set_tests_properties(lammps_deck_silo_imports_with_a_static_balance_below_1e-3_W
 add_test(NAME study_tiny_two_levels_writes_study_json_and_reruns_nothing
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:janssen_cli_main> ${CMAKE_CURRENT_BINARY_DIR}/study_tiny)
 set_tests_properties(study_tiny_two_levels_writes_study_json_and_reruns_nothing PROPERTIES LABELS "validation;study" TIMEOUT 600)
+
+# Progress lines on stderr (cli/src/progress.hpp): a log, --quiet, a terminal, simulate's JSON unchanged.
+add_test(NAME progress_lines_in_a_log_on_a_terminal_and_quiet
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_progress.py $<TARGET_FILE:janssen_cli_main>
+    ${CMAKE_CURRENT_BINARY_DIR}/progress)
+set_tests_properties(progress_lines_in_a_log_on_a_terminal_and_quiet PROPERTIES LABELS "validation;progress" TIMEOUT 300)
+
+# Option messages of every subcommand (cli_common.hpp, check_option).
+janssen_add_catch_test(test_option_messages SOURCES test_option_messages.cpp LIBS janssen_cli LABELS cli)
+
+# The tiny pipeline's report.html in headless Chromium (label `browser`; ./run.sh validate runs it,
+# installing Debian's chromium). Skipped (exit 77) when Chromium is absent.
+add_test(NAME report_renders_in_headless_chromium
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_browser.py ${CMAKE_CURRENT_BINARY_DIR}/pipeline_tiny
+    --screenshot ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot.png)
+set_tests_properties(report_renders_in_headless_chromium PROPERTIES LABELS "browser;pipeline" TIMEOUT 600
+  FIXTURES_REQUIRED pipeline_tiny SKIP_RETURN_CODE 77)

@@ -37,3 +37,22 @@ message(STATUS "silo_consumer printed:\n${out}")
 if(rc)
   message(FATAL_ERROR "the silo consumer program failed: ${rc}")
 endif()
+
+# The Python package, when built: installed under the prefix's site-packages, importable from there.
+if(PYTHON_MODULE)
+  file(GLOB_RECURSE init_py ${WORK_DIR}/prefix/*.py)
+  list(FILTER init_py INCLUDE REGEX "/janssen/__init__\\.py$")
+  if(NOT init_py)
+    message(FATAL_ERROR "the Python package janssen was not installed under ${WORK_DIR}/prefix")
+  endif()
+  list(GET init_py 0 init_py)
+  get_filename_component(pkg_dir ${init_py} DIRECTORY)
+  get_filename_component(site_dir ${pkg_dir} DIRECTORY)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site_dir} ${PYTHON_EXECUTABLE} -c
+                          "import janssen; p = janssen.NoiseParameters(kappa=0.5, intensity=0); assert janssen.__file__.startswith('${site_dir}'); print('python', janssen.mean(p, [1.0, 2.0]), p.alpha)"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "installed Python package (${site_dir}): ${out}")
+  if(rc)
+    message(FATAL_ERROR "importing the installed Python package failed: ${err}")
+  endif()
+endif()

@@ -58,7 +58,7 @@ def main():
         run(common + ["--threads", "2", "--json", local], ENV)
         out = run(launcher + common + ["--threads", "1", "--json", mpi, "--out", os.path.join(d, name + "_mpi.csv")],
                   MPI_ENV)
-        if out.count("janssen simulate:") != 1 or "on each of 2 MPI ranks" not in out:
+        if out.count("janssen simulate: solver") != 1 or "on each of 2 MPI ranks" not in out:  # not the progress lines
             fail(f"{name}: expected one table from rank 0 of 2 MPI ranks")
         a, b = json.load(open(local)), json.load(open(mpi))
         if b["ranks"] != 2 or a["ranks"] != 1:

@@ -25,6 +25,7 @@
 #include "janssen/estimation/procedure.hpp"
 #include "janssen/estimation/synthetic.hpp"
 #include "janssen/noise_parameters.hpp"
+#include "cli_common.hpp"
 
 using namespace janssen::estimation;
 
@@ -207,15 +208,15 @@ int main(int argc, char** argv) {
   double tolerance = -1;
   std::uint64_t seed = 20260613;
   app.add_option("--replicates", replicates, "number of synthetic silos (per cell; default 1000; --quick: 100)")
-      ->check(CLI::Range(10, 1000000));
+      ->check(janssen::cli::check_option::integer_range(10, 1000000));
   app.add_flag("--quick", quick, "100 replicates, coverage tolerance 8 points (for the default ctest run)");
-  app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(CLI::PositiveNumber);
+  app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(janssen::cli::check_option::positive());
   app.add_option("--seed", seed, "seed of replicate 0; replicate r uses seed + r");
   app.add_option("--tolerance", tolerance, "allowed |coverage - 0.95| (default 0.03; --quick: 0.08)");
   std::string mu_I_method = "auto";
   app.add_option("--mu-I-method", mu_I_method,
                  "mu_I estimator: auto (default; mle here, the synthetic shear is >= 0), mle, or sd (the paper's sd ratio)")
-      ->check(CLI::IsMember({"auto", "mle", "sd"}));
+      ->check(janssen::cli::check_option::one_of({"auto", "mle", "sd"}));
   std::string export_dir;
   app.add_option("--export-csv", export_dir,
                  "write replicate 0 as <dir>/wall.csv and <dir>/section.csv (the `janssen estimate` inputs) and exit");

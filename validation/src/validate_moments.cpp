@@ -27,6 +27,8 @@
 #include "janssen/mc/jump_series.hpp"
 #include "janssen/moments.hpp"
 #include "janssen/noise_parameters.hpp"
+#include "cli_common.hpp"
+#include "progress.hpp"
 
 using namespace janssen;
 
@@ -106,12 +108,14 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 20261213;
   int threads = 2;
   std::string csv, only;
+  bool quiet = false;
   app.add_flag("--quick", quick, "small path counts (under a minute on 2 cores); CVODE on 3 points, depths <= 5");
-  app.add_option("--alpha", alpha, "family-wise false-alarm rate")->capture_default_str()->check(CLI::Range(1e-12, 0.5));
+  app.add_option("--alpha", alpha, "family-wise false-alarm rate")->capture_default_str()->check(janssen::cli::check_option::range(1e-12, 0.5));
   app.add_option("--seed", seed, "random seed")->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--threads", threads, "OpenMP threads")->capture_default_str()->check(janssen::cli::check_option::integer_range(1, 256));
   app.add_option("--csv", csv, "also write every check to this CSV file");
   app.add_option("--only", only, "run only the points whose name contains this text (e.g. 'kappa=2')");
+  janssen::cli::add_quiet_flag(&app, quiet);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -140,9 +144,15 @@ int main(int argc, char** argv) {
     mc::RunOptions ro;
     ro.seed = seed;
     ro.threads = threads;
+    std::size_t selected = 0, points_done = 0;
+    for (const Point& pt : points) selected += only.empty() || pt.name.find(only) != std::string::npos ? 1 : 0;
+    janssen::cli::ProgressReporter progress("validate_moments", "points", double(selected),
+                                            janssen::cli::progress_settings(quiet));
     for (std::size_t ip = 0; ip < points.size(); ++ip) {
       const Point& pt = points[ip];
       if (!only.empty() && pt.name.find(only) == std::string::npos) continue;
+      auto step = [&](const char* what) { progress.update(double(points_done), pt.name + ": " + what); };
+      step("jump series");
       mc::MomentRequest req;
       req.depths = cfg.depths;
       req.windows = windows;
@@ -170,6 +180,7 @@ int main(int argc, char** argv) {
       if (pt.p.lambda() >= 0.1) {
         mc::MomentRequest sreq = req;
         sreq.max_raw_moment = 0;
+        step("series randomized and control variate");
         add_result(checks, pt, mc::run_randomized_truncation(series, sreq, ro));
         mc::JumpSeriesOptions co = so;
         co.bias_tolerance = 0.1 * so.bias_tolerance;
@@ -178,6 +189,7 @@ int main(int argc, char** argv) {
 
       // Grid with Richardson extrapolation: cells 0.1 and 0.05, graded near the surface
       // (cell ~ 0.05 x below x = 2) so that x = 0.1 and h = 0.2 span many cells.
+      step("grid + Richardson");
       mc::GridOptions go;
       go.cell = 0.1;
       go.surface_grading = 0.05;
@@ -187,6 +199,7 @@ int main(int argc, char** argv) {
       // Multilevel, adaptive (Giles): d_0 = 0.4 (graded as above), levels added until the bias
       // estimate of E S(20) is below eps / sqrt(2), samples N_l from V_l and C_l for RMSE eps;
       // eps = mlmc_rel_rmse x E S(20) (closed form used only as the scale of the target).
+      step("multilevel");
       mc::MlmcOptions mo;
       mo.coarse_cell = 0.4;
       mo.surface_grading = 0.1;
@@ -212,6 +225,7 @@ int main(int argc, char** argv) {
       bool run_cvode = false;
       for (std::size_t k = 0; k < cfg.cvode_points; ++k) run_cvode = run_cvode || cvode_order[k] == ip;
       if (run_cvode) {
+        step("CVODE");
         mc::MomentRequest creq = req;
         creq.depths = cfg.cvode_depths;
         mc::CvodeOptions co;
@@ -225,6 +239,7 @@ int main(int argc, char** argv) {
 
       // Grid first-order bias: plain cells d = 1, E S_N = beta(d) E S(x) exactly at grid points.
       {
+        step("grid d = 1 bias");
         const double d = 1.0;
         mc::MomentRequest breq;
         breq.depths = {1, 2, 5, 10, 20};
@@ -246,10 +261,12 @@ int main(int argc, char** argv) {
                                     "Monte Carlo {:.5g} +- {:.2g} ({:.1f} SE from 0)",
                                     pt.name, c1, c_exact, c_hat, c_se, c_hat / c_se));
       }
+      progress.update(double(++points_done), pt.name + ": done");
       notes.push_back(fmt::format("{}: lambda {:.6g}, kappa {:.6g}, {:.1f} s", pt.name, pt.p.lambda(), pt.p.kappa(),
                                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
       std::fflush(stdout);
     }
+    progress.finish();
 
     std::size_t tested = 0;
     for (const Check& c : checks) tested += c.tested();

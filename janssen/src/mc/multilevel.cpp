@@ -253,6 +253,11 @@ bool Multilevel::step(StopReason& reason, std::string& message) {
     for (const auto& [g, f] : q.gradient) Y[l] += g * average(level_delta(levels_[l], false, f));
   // First-order weak error: bias of level L-1 ~ its correction Y_{L-1} (2^1 - 1 = 1).
   bias_ = L > 2 ? std::max(std::abs(Y[L - 1]), 0.5 * std::abs(Y[L - 2])) : std::abs(Y[L - 1]);
+  if (opt_.progress) {  // RMSE estimate sqrt(sum V_l / N_l + bias^2)
+    double v = bias_ * bias_;
+    for (std::size_t l = 0; l < L; ++l) v += V[l] / static_cast<double>(std::max<std::uint64_t>(1, levels_[l].s.paths()));
+    opt_.progress(RunProgress{total_paths(), opt_.max_paths, std::sqrt(v), mo_.target_rmse});
+  }
   std::vector<std::uint64_t> want = wanted_paths(V);
   std::uint64_t want_total = 0;
   for (auto w : want) want_total += w;

@@ -31,12 +31,11 @@ RoundsOutcome run_in_rounds(const RunOptions& opt, const std::function<void(std:
     const std::uint64_t end = std::min(opt.max_paths, out.paths + round);
     simulate(out.paths, end);
     out.paths = end;
-    if (opt.target_se > 0) {
-      out.se = largest_se();
-      if (out.se <= opt.target_se) {
-        out.reason = StopReason::target_reached;
-        return out;
-      }
+    if (opt.target_se > 0) out.se = largest_se();
+    if (opt.progress) opt.progress(RunProgress{out.paths, opt.max_paths, opt.target_se > 0 ? out.se : 0.0, opt.target_se});
+    if (opt.target_se > 0 && out.se <= opt.target_se) {
+      out.reason = StopReason::target_reached;
+      return out;
     }
     if (out.paths >= opt.max_paths) return out;
     round = next_round(out.paths, out.se, opt);

@@ -59,6 +59,15 @@ struct MomentRequest {
   std::vector<double> observation_depths() const;
 };
 
+// What a run reports after each round of paths (RunOptions::progress).
+struct RunProgress {
+  std::uint64_t paths = 0;      // paths simulated so far (all levels for multilevel)
+  std::uint64_t max_paths = 0;  // the budget
+  double se = 0;                // largest SE (multilevel: RMSE estimate) of the target quantity so far; inf
+                                //   before it is known, 0 when the run has no target
+  double target_se = 0;         // the target (RunOptions::target_se, MlmcOptions::target_rmse); 0 = none
+};
+
 struct RunOptions {
   std::uint64_t seed = 1;
   int threads = 1;                     // OpenMP threads, >= 1
@@ -78,6 +87,9 @@ struct RunOptions {
   // A path that throws on one process makes every process throw.
   int rank = 0, ranks = 1;                                    // 0 <= rank < ranks
   std::function<void(double* data, std::size_t n)> sum_across_ranks;  // required when ranks > 1
+  // Called on the calling thread after every round of paths (not inside the parallel loop); empty =
+  // none. The library never prints: front ends report progress through this.
+  std::function<void(const RunProgress&)> progress;
   void validate() const;
 };
 
