@@ -35,7 +35,7 @@ target_sources(janssen_cli PRIVATE
 )
 # `janssen fill`, `janssen measure`
 target_sources(janssen_cli PRIVATE
-  src/scene.cpp src/cmd_fill.cpp src/cmd_measure.cpp src/field_analysis.cpp
+  src/scene.cpp src/scene_keys.cpp src/scene_overrides.cpp src/cmd_fill.cpp src/cmd_measure.cpp src/field_analysis.cpp
 )
 # Built-in scenes (cli/scenes/NAME.toml) embedded as raw string literals in builtin_scenes.hpp.
 set(JANSSEN_BUILTIN_SCENES paper-e1.00 paper-e1.04 paper-e1.21 paper-e2.25 paper-e3.00 paper-e4.00
