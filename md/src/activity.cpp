@@ -12,22 +12,95 @@
 
 namespace janssen::md {
 
+namespace {
+
+void set_bit(std::vector<std::uint64_t>& bits, std::size_t i, bool on) {
+  const std::uint64_t m = std::uint64_t(1) << (i & 63);
+  if (on) bits[i >> 6] |= m;
+  else bits[i >> 6] &= ~m;
+}
+
+// The set bits of `bits`, ascending.
+void list_from_bits(const std::vector<std::uint64_t>& bits, std::vector<std::uint32_t>& out) {
+  out.clear();
+  for (std::size_t w = 0; w < bits.size(); ++w)
+    for (std::uint64_t x = bits[w]; x != 0; x &= x - 1)
+      out.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x))));
+}
+
+}  // namespace
+
 // Rebuilds awake / active / border from asleep and the pair list, and evaluates at rest (dt = 0,
 // on copies of the springs, lambda not written) every sleeping pair and sleeper's walls not yet
-// frozen. Serial; O(n + pairs) plus the newly frozen evaluations.
+// frozen. Serial; O(n + pairs) plus the newly frozen evaluations. Also sets the counts and bit sets
+// that update_activity keeps.
 template <class S>
 void System::Impl::refresh_activity() {
-  const std::size_t n = p.size(), np = pair_i.size(), nw = walls.size();
+  const std::size_t n = p.size(), np = pair_i.size();
   asleep.resize(n, 0);
   walls_frozen.resize(n, 0);
   pair_frozen.resize(np, 0);
-  awake.clear();
+  pair_awake_ends.resize(np);
+  awake_partners.assign(n, 0);
+  awake_bits.assign((n + 63) / 64, 0);
+  border_bits.assign((n + 63) / 64, 0);
+  active_bits.assign((np + 63) / 64, 0);
   for (std::size_t i = 0; i < n; ++i)
-    if (!asleep[i]) awake.push_back(static_cast<std::uint32_t>(i));
-  active.clear();
+    if (!asleep[i]) set_bit(awake_bits, i, true);
   for (std::size_t k = 0; k < np; ++k) {
-    if (!(asleep[pair_i[k]] && asleep[pair_j[k]])) {
-      active.push_back(static_cast<std::uint32_t>(k));
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
+    const bool awake_i = !asleep[i], awake_j = !asleep[j];
+    pair_awake_ends[k] = static_cast<std::uint8_t>(awake_i + awake_j);
+    awake_partners[i] += awake_j;
+    awake_partners[j] += awake_i;
+  }
+  touched_pairs.resize(np);
+  for (std::size_t k = 0; k < np; ++k) touched_pairs[k] = static_cast<std::uint32_t>(k);
+  touched_particles.resize(n);
+  for (std::size_t i = 0; i < n; ++i) touched_particles[i] = static_cast<std::uint32_t>(i);
+  settle_touched<S>();
+}
+
+// After set_sleeping or wakes changed the particles in activity_changes (the pair list unchanged):
+// the counts of their pairs and partners, then settle_touched on those alone. The lists, the frozen
+// records and walls_frozen end as refresh_activity would leave them. O(changes x partners) plus
+// O((n + pairs) / 64) for the lists.
+template <class S>
+void System::Impl::update_activity() {
+  touched_pairs.clear();
+  touched_particles.clear();
+  for (const std::uint32_t q : activity_changes) {
+    const bool now_awake = !asleep[q];
+    if (now_awake == bool((awake_bits[q >> 6] >> (q & 63)) & 1)) continue;
+    set_bit(awake_bits, q, now_awake);
+    const int d = now_awake ? 1 : -1;
+    for (std::uint32_t k = start[q]; k < start[q + 1]; ++k) {
+      pair_awake_ends[k] = static_cast<std::uint8_t>(pair_awake_ends[k] + d);
+      awake_partners[pair_j[k]] += d;
+      touched_pairs.push_back(k);
+      touched_particles.push_back(pair_j[k]);
+    }
+    for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1]; ++r) {
+      const std::uint32_t k = rev_pair[r];
+      pair_awake_ends[k] = static_cast<std::uint8_t>(pair_awake_ends[k] + d);
+      awake_partners[pair_i[k]] += d;
+      touched_pairs.push_back(k);
+      touched_particles.push_back(pair_i[k]);
+    }
+    touched_particles.push_back(q);
+  }
+  settle_touched<S>();
+}
+
+// For the touched pairs and particles (repeats allowed): active bit, frozen flag and the at-rest
+// evaluation of pairs and walls that just froze, border bit; then the lists from the bits.
+template <class S>
+void System::Impl::settle_touched() {
+  const std::size_t nw = walls.size();
+  for (const std::uint32_t k : touched_pairs) {
+    const bool active_k = pair_awake_ends[k] > 0;
+    set_bit(active_bits, k, active_k);
+    if (active_k) {
       pair_frozen[k] = 0;
     } else if (!pair_frozen[k]) {
       double xi = spring[k];
@@ -35,11 +108,12 @@ void System::Impl::refresh_activity() {
       pair_frozen[k] = 1;
     }
   }
-  border.clear();
-  std::vector<double> ws(nw);
-  for (std::size_t q = 0; q < n; ++q) {
+  std::vector<double>& ws = wall_scratch;
+  ws.resize(nw);
+  for (const std::uint32_t q : touched_particles) {
     if (!asleep[q]) {
       walls_frozen[q] = 0;
+      set_bit(border_bits, q, false);
       continue;
     }
     if (!walls_frozen[q] && nw > 0) {
@@ -48,11 +122,12 @@ void System::Impl::refresh_activity() {
       particle_forces<S>(q, 0.0, ws.data(), fx, fy, t);
     }
     walls_frozen[q] = 1;
-    bool edge = false;
-    for (std::uint32_t r = rev_start[q]; r < rev_start[q + 1] && !edge; ++r) edge = !asleep[pair_i[rev_pair[r]]];
-    for (std::uint32_t k = start[q]; k < start[q + 1] && !edge; ++k) edge = !asleep[pair_j[k]];
-    if (edge) border.push_back(static_cast<std::uint32_t>(q));
+    set_bit(border_bits, q, awake_partners[q] > 0);
   }
+  list_from_bits(awake_bits, awake);
+  list_from_bits(active_bits, active);
+  list_from_bits(border_bits, border);
+  activity_changes.clear();
   wake_flag.assign(border.size(), 0);
   wake_fx.assign(border.size(), 0.0);
   wake_fy.assign(border.size(), 0.0);
@@ -107,14 +182,17 @@ void System::Impl::apply_wakes() {
       p.fx[q] = wake_fx[b];
       p.fy[q] = wake_fy[b];
       p.torque[q] = wake_t[b];
+      activity_changes.push_back(static_cast<std::uint32_t>(q));
       any = true;
     }
-    if (any) refresh_activity<S>();
+    if (any) update_activity<S>();
   }
 }
 
 template void System::Impl::refresh_activity<detail::DiskShape>();
 template void System::Impl::refresh_activity<detail::EllipseShape>();
+template void System::Impl::update_activity<detail::DiskShape>();
+template void System::Impl::update_activity<detail::EllipseShape>();
 template void System::Impl::apply_wakes<detail::DiskShape>();
 template void System::Impl::apply_wakes<detail::EllipseShape>();
 
@@ -133,7 +211,8 @@ void System::set_sleeping(std::size_t i, bool asleep) {
   } else {
     --m.sleepers;
   }
-  m.activity_valid = false;
+  if (m.activity_valid && m.neighbours_valid) m.activity_changes.push_back(static_cast<std::uint32_t>(i));
+  else m.activity_valid = false;
   m.view_fresh = false;
 }
 bool System::sleeping(std::size_t i) const { return i < size() && impl_->asleep[i] != 0; }

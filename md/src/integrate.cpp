@@ -106,6 +106,7 @@ void System::Impl::run(std::uint64_t nsteps) {
   const bool verlet = options.integrator == Integrator::velocity_verlet;
   if (!neighbours_valid) rebuild();
   if (!activity_valid) refresh_activity<S>();
+  else if (!activity_changes.empty()) update_activity<S>();
   // Team size from the awake count at entry (Options::min_awake_per_thread): a few barriers per step
   // cost more than the work of a small awake set. Results do not depend on it.
   int nthreads = options.threads;

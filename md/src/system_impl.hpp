@@ -110,6 +110,13 @@ struct System::Impl {
   std::vector<std::uint8_t> walls_frozen;  // sleeper whose at-rest wall views are in wall_view
   std::vector<std::uint8_t> wake_flag;     // per border entry
   std::vector<double> wake_fx, wake_fy, wake_t;  // per border entry: the net force now
+  // Incremental upkeep of the lists above (update_activity): awake ends per pair, awake Verlet
+  // partners per particle, the lists as bit sets, and the particles set_sleeping changed since.
+  std::vector<std::uint8_t> pair_awake_ends;
+  std::vector<std::uint32_t> awake_partners;
+  std::vector<std::uint64_t> awake_bits, active_bits, border_bits;
+  std::vector<std::uint32_t> activity_changes, touched_pairs, touched_particles;
+  std::vector<double> wall_scratch;
 
   // Shortest pair contact time and Verlet limit over the particles added so far (disk values while empty).
   double min_contact_time = 0, min_stable_step = 0;
@@ -154,6 +161,10 @@ struct System::Impl {
   // activity.cpp
   template <class S>
   void refresh_activity();
+  template <class S>
+  void update_activity();  // after activity_changes only (the pair list unchanged): same lists as refresh_activity
+  template <class S>
+  void settle_touched();
   void wake_rule_scan(double wake_g, double wake_v2);  // inside a parallel region: every border sleeper
   template <class S>
   void apply_wakes();                                  // inside a parallel region, after wake_rule_scan
