@@ -118,8 +118,10 @@ void System::Impl::run(std::uint64_t nsteps) {
   // The loops run over awake (particles), active (pairs) and border (sleepers next to awake ones);
   // the lists change only inside `single` blocks, whose barriers every thread passes before reading
   // them again. The phases called here hold orphaned worksharing constructs of this region.
-#pragma omp parallel num_threads(nthreads)
-  {
+  // With one thread the loop runs outside a parallel region: its orphaned constructs then bind to
+  // no team and cost nothing, where a team of one still enters libgomp's barrier (a futex system
+  // call) several times a step.
+  const auto step_loop = [&]() {
     double& my_max = thread_max[static_cast<std::size_t>(omp_get_thread_num()) * 8];
     for (std::uint64_t s = 0; s < nsteps; ++s) {
       if (verlet) kick_drift<S>(dt, half, my_max);
@@ -142,6 +144,12 @@ void System::Impl::run(std::uint64_t nsteps) {
         apply_wakes<S>();
       }
     }
+  };
+  if (nthreads == 1) {
+    step_loop();
+  } else {
+#pragma omp parallel num_threads(nthreads)
+    step_loop();
   }
   check_finite(nsteps);
   max_disp2 = thread_max_disp2(nthreads);
