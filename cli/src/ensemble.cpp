@@ -108,7 +108,7 @@ RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions
   const fs::path dir = realization_dir(task.out, index);
   const std::string label = realization_label(index);
   auto say = [&](const std::string& line) { log(opt.log_prefix + task.log_prefix + "[" + label + "] " + line); };
-  const std::string text = [&] {
+  std::string text = [&] {
     try {
       return realization_scene_text(base, index);
     } catch (const std::exception& e) {
@@ -117,6 +117,19 @@ RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions
     }
   }();
   if (text.empty()) return outcome;
+  // A realization made by another version whose scene file differs only in comments or in keys at
+  // their defaults keeps that file, so its stages (fingerprinted by the text) are not redone.
+  const fs::path scene_file = dir / "scene.toml";
+  if (const std::string existing = read_text(scene_file); !existing.empty() && existing != text) {
+    try {
+      if (same_settings(parse_scene(existing, scene_file.string(), label), parse_scene(text, scene_file.string(), label))) {
+        text = existing;
+        say("scene.toml kept: the same settings as this version's (comments or keys at their defaults differ)");
+      }
+    } catch (const std::exception&) {
+      // unreadable or invalid: replaced below
+    }
+  }
   const std::string fill_fingerprint = Fingerprint().add(std::string("janssen ") + JANSSEN_VERSION).add(text).hex();
   const fs::path failed_file = dir / "failed.json";
   if (opt.keep_failures && !opt.force && !opt.retry_failed && fs::exists(failed_file)) {
@@ -134,7 +147,6 @@ RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions
   }
   try {
     fs::create_directories(dir);
-    const fs::path scene_file = dir / "scene.toml";
     // rewrite only when it differs, so the fill's fingerprint and checkpoint stay valid
     if (read_text(scene_file) != text) write_file_atomically(scene_file, true, [&](std::ostream& o) { o << text; });
     StageRunner stages(dir, opt.force, say);

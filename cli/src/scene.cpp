@@ -62,6 +62,12 @@ std::string scene_value_toml(const Scene& scene, const std::string& key) {
   throw std::runtime_error("unknown scene key " + key);
 }
 
+bool same_settings(const Scene& a, const Scene& b) {
+  for (const Key& k : all_keys())
+    if (k.toml(a) != k.toml(b)) return false;
+  return true;
+}
+
 std::vector<std::string> builtin_scene_names() {
   std::vector<std::string> names;
   for (const auto& sc : generated::scenes) names.emplace_back(sc.name);

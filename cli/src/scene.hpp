@@ -76,4 +76,8 @@ std::vector<SceneKeyInfo> scene_keys();
 // The value of `key` (a dotted path) in `scene`, as TOML; std::runtime_error for an unknown key.
 std::string scene_value_toml(const Scene& scene, const std::string& key);
 
+// True when every scene key has the same value in a and b (comments, layout and keys left at their
+// defaults do not count).
+bool same_settings(const Scene& a, const Scene& b);
+
 }  // namespace janssen::cli

@@ -204,3 +204,15 @@ TEST_CASE("scene: the paper-literal scenes differ from paper-eX only in the docu
     CHECK(lit.engine.tangential_slip == janssen::md::TangentialSlip::no_reset);
   }
 }
+
+TEST_CASE("scene: same_settings ignores comments and keys at their defaults, not a changed value", "[md]") {
+  using janssen::cli::parse_scene;
+  using janssen::cli::same_settings;
+  const std::string base = "[particles]\ncount = 40\n";
+  const auto a = parse_scene(base, "a", "s");
+  CHECK(same_settings(a, parse_scene("# a comment\n[particles]  # table\ncount = 40  # N\n", "b", "s")));
+  CHECK(same_settings(a, parse_scene(base + "aspect = 1.0\n[silo]\nkind = \"silo\"\n", "c", "s")));
+  CHECK_FALSE(same_settings(a, parse_scene("[particles]\ncount = 41\n", "d", "s")));
+  CHECK_FALSE(same_settings(a, parse_scene(base + "[engine]\nintegrator = \"explicit_euler\"\n", "e", "s")));
+  CHECK_FALSE(same_settings(a, parse_scene(base, "f", "other name")));
+}
