@@ -176,7 +176,8 @@ RealizationOutcome run_one(const RealizationTask& task, const EnsembleRunOptions
   } catch (const std::exception& e) {
     outcome.message = interrupted() ? std::string("interrupted (rerun the same command to resume): ") + e.what() : e.what();
     say("FAILED: " + outcome.message);
-    if (opt.keep_failures && !interrupted()) {
+    const bool environment_fault = dynamic_cast<const ChildStartError*>(&e) != nullptr;
+    if (opt.keep_failures && !interrupted() && !environment_fault) {
       try {
         const nlohmann::json j = {{"fill_fingerprint", fill_fingerprint}, {"message", outcome.message}};
         write_file_atomically(failed_file, true, [&](std::ostream& o) { o << j.dump(2) << "\n"; });

@@ -1,5 +1,6 @@
 #include "stages.hpp"
 
+#include <cstring>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -78,9 +79,14 @@ void run_child(const std::vector<std::string>& argv, const fs::path& log, double
     posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
   }
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &fa, nullptr, cargv.data(), environ);
+  // This executable is started as /proc/self/exe (the running file, even when it has been replaced
+  // on disk since); argv[0] keeps its name.
+  const std::string path = argv[0] == self_executable() ? std::string("/proc/self/exe") : argv[0];
+  const int rc = posix_spawn(&pid, path.c_str(), &fa, nullptr, cargv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
+  if (rc != 0)
+    throw ChildStartError("cannot start " + argv[0] + ": " + std::strerror(rc) +
+                          " (replaced or removed while this command ran? rerun the command to resume)");
   const int slot = claim_slot(pid);
   if (g_signal != 0) ::kill(pid, g_signal.load());  // a signal that came just before the registration
   int status = 0;

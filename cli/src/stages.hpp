@@ -24,10 +24,17 @@ std::string self_executable();
 // `s` quoted for a POSIX shell when it holds anything but [A-Za-z0-9-_./=:,].
 std::string shell_quote(const std::string& s);
 
+// The child could not be started (the executable missing or replaced while running): a fault of
+// the environment, not a result of the stage, so drivers do not record it as a failed realization.
+struct ChildStartError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Runs argv as a child process: stdout and stderr appended to `log` (inherited when empty). While
 // it runs, SIGINT/SIGTERM caught by an InterruptGuard are forwarded to it. Sets *cpu_seconds (when
 // given) to the child's CPU time, user + system [s], also when it failed. Throws std::runtime_error
-// naming the command and its exit code or signal (and the log) when it does not exit with 0.
+// naming the command and its exit code or signal (and the log) when it does not exit with 0, and
+// ChildStartError when it cannot be started.
 void run_child(const std::vector<std::string>& argv, const std::filesystem::path& log = {},
                double* cpu_seconds = nullptr);
 
