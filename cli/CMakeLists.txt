@@ -19,6 +19,10 @@ janssen_warnings(janssen_cli_support)
 # Command implementations, shared by the `janssen` executable and the tests of tests/cli.
 add_library(janssen_cli STATIC)
 target_link_libraries(janssen_cli PUBLIC janssen_cli_support)
+# The command tree (register_commands)
+target_sources(janssen_cli PRIVATE
+  src/commands.cpp
+)
 # `janssen moments`
 target_sources(janssen_cli PRIVATE
   src/cmd_moments.cpp
@@ -67,7 +71,7 @@ if(JANSSEN_HAVE_MPI)
   set_source_files_properties(src/ensemble_mpi.cpp PROPERTIES COMPILE_DEFINITIONS JANSSEN_HAVE_MPI=1)
   target_link_libraries(janssen_cli PRIVATE MPI::MPI_C)
 endif()
-# `janssen import-lammps`, `janssen export`, `janssen structure` (issue 20)
+# `janssen import-lammps`, `janssen export`, `janssen structure`
 target_sources(janssen_cli PRIVATE
   src/cmd_import_lammps.cpp src/lammps_dump.cpp src/cmd_export.cpp src/cmd_structure.cpp
 )

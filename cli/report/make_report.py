@@ -199,6 +199,20 @@ class Report:
             os.replace(tmp, os.path.join(self.dir, name))
 
 
+def save_silo_figure(fig, ax, height, title, path):
+    """Axes of the silo cross-section (x / R in [-1.1, 1.1], height / R from -0.1 to height), saved at 130 dpi."""
+    import matplotlib.pyplot as plt  # already imported (with the Agg backend) by the callers
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_ylim(-0.1, height)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / R")
+    ax.set_ylabel("height / R")
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
 def make_figures(d, est, fill):
     """Writes the PNG figures; returns a list of (file, caption)."""
     import matplotlib
@@ -219,15 +233,7 @@ def make_figures(d, est, fill):
     ax.axvline(-1, color="k")
     ax.axvline(1, color="k")
     ax.axhline(0, color="k")
-    ax.set_xlim(-1.1, 1.1)
-    ax.set_ylim(-0.1, height)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x / R")
-    ax.set_ylabel("height / R")
-    ax.set_title(f"Fig 1: the filling ({len(parts)} particles)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(d, "fig1_filling.png"), dpi=130)
-    plt.close(fig)
+    save_silo_figure(fig, ax, height, f"Fig 1: the filling ({len(parts)} particles)", os.path.join(d, "fig1_filling.png"))
     figs.append(("fig1_filling.png", "Fig 1: the filling, every particle with its shape and orientation (lengths / R)."))
 
     # Force network.
@@ -238,15 +244,7 @@ def make_figures(d, est, fill):
         widths = [3.0 * float(r["force"]) / fmax for r in forces]
         fig, ax = plt.subplots(figsize=(4, max(4, 4 * height / 2.2)))
         ax.add_collection(LineCollection(segs, linewidths=widths, colors="k"))
-        ax.set_xlim(-1.1, 1.1)
-        ax.set_ylim(-0.1, height)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x / R")
-        ax.set_ylabel("height / R")
-        ax.set_title("Force network (line width ~ contact force)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(d, "fig_force_network.png"), dpi=130)
-        plt.close(fig)
+        save_silo_figure(fig, ax, height, "Force network (line width ~ contact force)", os.path.join(d, "fig_force_network.png"))
         figs.append(("fig_force_network.png", "Force network: contact forces drawn between the touching centres, line width proportional to the force."))
 
     ma = read_csv(os.path.join(d, "windows.csv"))
@@ -370,15 +368,7 @@ def stress_field_figures(d, height):
         else:
             m = ax.pcolormesh(X, Y, Z, shading="nearest", cmap=cmap)
         fig.colorbar(m, ax=ax, label=title)
-        ax.set_xlim(-1.1, 1.1)
-        ax.set_ylim(-0.1, height)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x / R")
-        ax.set_ylabel("height / R")
-        ax.set_title("Coarse-grained " + title)
-        fig.tight_layout()
-        fig.savefig(os.path.join(d, name), dpi=130)
-        plt.close(fig)
+        save_silo_figure(fig, ax, height, "Coarse-grained " + title, os.path.join(d, name))
         out.append((name, f"Coarse-grained {title} on the field grid (stress_field.csv; nodes with sigma_yy > 0)."))
 
     # Principal directions: a bar along the major principal stress at every few nodes, over the force network.
@@ -405,15 +395,7 @@ def stress_field_figures(d, height):
         lc = LineCollection(segs, array=np.array(colors), cmap="plasma", linewidths=1.5)
         ax.add_collection(lc)
         fig.colorbar(lc, ax=ax, label="minor / major principal stress")
-    ax.set_xlim(-1.1, 1.1)
-    ax.set_ylim(-0.1, height)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x / R")
-    ax.set_ylabel("height / R")
-    ax.set_title("Major principal stress directions")
-    fig.tight_layout()
-    fig.savefig(os.path.join(d, "fig_field_principal.png"), dpi=130)
-    plt.close(fig)
+    save_silo_figure(fig, ax, height, "Major principal stress directions", os.path.join(d, "fig_field_principal.png"))
     out.append(("fig_field_principal.png", "Direction of the major principal stress (bars, coloured by minor/major) over the force network (grey)."))
     return out
 

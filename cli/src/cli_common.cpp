@@ -10,6 +10,8 @@
 #include <system_error>
 #include <unistd.h>
 
+#include "janssen/check.hpp"
+
 namespace janssen::cli {
 
 void write_file_atomically(const std::filesystem::path& path, bool force,
@@ -43,13 +45,7 @@ void require_writable_folder(const std::filesystem::path& path) {
     throw std::runtime_error("output file " + path.string() + ": folder " + dir.string() + " is not writable");
 }
 
-std::string format_double(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return buf;
-}
+std::string format_double(double value) { return janssen::check::format_value(value); }
 
 namespace check_option {
 

@@ -6,17 +6,12 @@
 // realizations are spread over the ranks (rank r runs i = r, r + P, ...; DIR must be on a file
 // system every rank sees) and rank 0 writes the pooled results after all ranks finished: the same
 // files as a local run. docs/ensemble.md.
-#include <sys/wait.h>
-#include <spawn.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,8 +27,7 @@
 #include "janssen_version.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
-
-extern char** environ;
+#include "stages.hpp"
 
 namespace janssen::cli {
 
@@ -51,19 +45,6 @@ struct EnsembleArgs {
   bool force = false, quiet = false;
 };
 
-// The figure script: $JANSSEN_ENSEMBLE_SCRIPT, else the installed copy beside the executable
-// (PREFIX/share/janssen/ensemble_figures.py), else the source tree's.
-fs::path figure_script() {
-  if (const char* env = std::getenv("JANSSEN_ENSEMBLE_SCRIPT")) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path() / ".." / "share" / "janssen" / "ensemble_figures.py";
-    if (fs::exists(installed, ec)) return installed;
-  }
-  return fs::path(JANSSEN_SOURCE_DIR) / "cli" / "report" / "ensemble_figures.py";
-}
-
 // Draws the figures with Debian's python; returns the PNG names present, or sets `note`.
 std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
   const std::vector<std::string> names = {"fig_ensemble_S.png", "fig_ensemble_KS.png", "fig_ensemble_K.png",
@@ -71,29 +52,22 @@ std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
   std::error_code ec;
   for (const auto& n : names) fs::remove(out / n, ec);
   fs::remove(out / "figures_note.txt", ec);
-  const std::string python = "/usr/bin/python3", script = figure_script().string();
+  const std::string python = "/usr/bin/python3";
+  const std::string script = report_script("JANSSEN_ENSEMBLE_SCRIPT", "ensemble_figures.py").string();
   if (!fs::exists(python, ec)) {
     note = "No figures: /usr/bin/python3 (Debian's python3 with python3-matplotlib) was not found.";
     return {};
   }
-  std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
-                             const_cast<char*>(out.c_str()), nullptr};
-  pid_t pid = 0;
-  int status = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) < 0 ||
-      !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  try {
+    run_child({python, script, out.string()});
+  } catch (const std::exception&) {
     note = "No figures: the figure script " + script + " failed (its messages are above in the output).";
     return {};
   }
   std::vector<std::string> present;
   for (const auto& n : names)
     if (fs::exists(out / n, ec)) present.push_back(n);
-  if (present.empty()) {
-    std::ifstream in(out / "figures_note.txt");
-    std::ostringstream os;
-    os << in.rdbuf();
-    note = os.str().empty() ? "No figures were drawn." : os.str();
-  }
+  if (present.empty()) note = figures_note(out);
   return present;
 }
 

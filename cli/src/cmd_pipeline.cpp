@@ -146,15 +146,8 @@ void export_moving_averages(const fs::path& dir) {
 }
 
 
-// The report script: $JANSSEN_REPORT_SCRIPT, else the installed copy beside the executable
-// (PREFIX/share/janssen/make_report.py), else the source tree's.
-fs::path report_script() {
-  if (const char* env = std::getenv("JANSSEN_REPORT_SCRIPT")) return env;
-  std::error_code ec;
-  const fs::path installed = fs::path(self_executable()).parent_path() / ".." / "share" / "janssen" / "make_report.py";
-  if (fs::exists(installed, ec)) return installed;
-  return fs::path(JANSSEN_SOURCE_DIR) / "cli" / "report" / "make_report.py";
-}
+// The report script (PREFIX/share/janssen/make_report.py or the source tree's).
+fs::path report_script() { return cli::report_script("JANSSEN_REPORT_SCRIPT", "make_report.py"); }
 
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);

@@ -14,7 +14,6 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,15 +43,6 @@ struct StudyArgs {
   bool force = false, retry_failed = false, quiet = false;
 };
 
-// The figure script: $JANSSEN_STUDY_SCRIPT, else the installed copy beside the executable, else the source tree's.
-fs::path figure_script() {
-  if (const char* env = std::getenv("JANSSEN_STUDY_SCRIPT")) return env;
-  std::error_code ec;
-  const fs::path installed = fs::path(self_executable()).parent_path() / ".." / "share" / "janssen" / "study_figures.py";
-  if (fs::exists(installed, ec)) return installed;
-  return fs::path(JANSSEN_SOURCE_DIR) / "cli" / "report" / "study_figures.py";
-}
-
 // Runs the figure script; the PNG files it listed in DIR/study_figures.txt, or a note why there are none.
 std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
   std::error_code ec;
@@ -63,7 +53,7 @@ std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
     return {};
   }
   try {
-    run_child({"/usr/bin/python3", figure_script().string(), out.string()});
+    run_child({"/usr/bin/python3", report_script("JANSSEN_STUDY_SCRIPT", "study_figures.py").string(), out.string()});
   } catch (const std::exception& e) {
     note = std::string("No figures: the figure script failed: ") + e.what();
     return {};
@@ -72,12 +62,7 @@ std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
   std::ifstream list(out / "study_figures.txt");
   for (std::string line; std::getline(list, line);)
     if (!line.empty() && fs::exists(out / line, ec)) present.push_back(line);
-  if (present.empty()) {
-    std::ifstream in(out / "figures_note.txt");
-    std::ostringstream os;
-    os << in.rdbuf();
-    note = os.str().empty() ? "No figures were drawn." : os.str();
-  }
+  if (present.empty()) note = figures_note(out);
   return present;
 }
 

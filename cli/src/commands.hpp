@@ -18,4 +18,7 @@ void register_export(CLI::App& app);       // janssen export (cmd_export.cpp)
 void register_structure(CLI::App& app);    // janssen structure (cmd_structure.cpp)
 void register_study(CLI::App& app);        // janssen study (cmd_study.cpp)
 
+// All of the above on `app`, in the order of `janssen --help` (commands.cpp).
+void register_commands(CLI::App& app);
+
 }  // namespace janssen::cli

@@ -11,17 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"janssen: stochastic Janssen silo-pressure model, DEM silo filling and estimation"};
   app.set_version_flag("--version", std::string("janssen ") + JANSSEN_VERSION);
   app.require_subcommand(1);
-  janssen::cli::add_moments_command(app);
-  janssen::cli::register_fill(app);
-  janssen::cli::register_measure(app);
-  janssen::cli::register_simulate(app);
-  janssen::cli::add_pipeline_command(app);
-  janssen::cli::register_estimate(app);
-  janssen::cli::register_ensemble(app);
-  janssen::cli::register_import_lammps(app);
-  janssen::cli::register_export(app);
-  janssen::cli::register_structure(app);
-  janssen::cli::register_study(app);
+  janssen::cli::register_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

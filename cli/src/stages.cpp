@@ -9,7 +9,9 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -56,6 +58,21 @@ std::string self_executable() {
   const auto p = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot locate the janssen executable (/proc/self/exe): " + ec.message());
   return p.string();
+}
+
+fs::path report_script(const char* env_var, const std::string& name) {
+  if (const char* env = std::getenv(env_var)) return env;
+  std::error_code ec;
+  const fs::path installed = fs::path(self_executable()).parent_path() / ".." / "share" / "janssen" / name;
+  if (fs::exists(installed, ec)) return installed;
+  return fs::path(JANSSEN_SOURCE_DIR) / "cli" / "report" / name;
+}
+
+std::string figures_note(const fs::path& dir) {
+  std::ifstream in(dir / "figures_note.txt");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str().empty() ? "No figures were drawn." : os.str();
 }
 
 std::string shell_quote(const std::string& s) {

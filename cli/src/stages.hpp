@@ -21,6 +21,13 @@ namespace janssen::cli {
 // The running executable (/proc/self/exe).
 std::string self_executable();
 
+// A script of cli/report/: $env_var when set, else the installed copy beside the executable
+// (PREFIX/share/janssen/NAME), else the source tree's cli/report/NAME.
+std::filesystem::path report_script(const char* env_var, const std::string& name);
+
+// What a figure script wrote to DIR/figures_note.txt, or "No figures were drawn." when nothing.
+std::string figures_note(const std::filesystem::path& dir);
+
 // `s` quoted for a POSIX shell when it holds anything but [A-Za-z0-9-_./=:,].
 std::string shell_quote(const std::string& s);
 

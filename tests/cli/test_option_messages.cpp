@@ -22,17 +22,7 @@ struct Program {
   CLI::App app{"janssen"};
   Program() {
     app.require_subcommand(1);
-    janssen::cli::add_moments_command(app);
-    janssen::cli::register_fill(app);
-    janssen::cli::register_measure(app);
-    janssen::cli::register_simulate(app);
-    janssen::cli::add_pipeline_command(app);
-    janssen::cli::register_estimate(app);
-    janssen::cli::register_ensemble(app);
-    janssen::cli::register_import_lammps(app);
-    janssen::cli::register_export(app);
-    janssen::cli::register_structure(app);
-    janssen::cli::register_study(app);
+    janssen::cli::register_commands(app);
     app.parse_complete_callback([] { throw ParsedOnly{}; });
   }
 };
