@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Two `janssen` builds side by side on the Monte Carlo row of issue 17, interleaved.
+"""Two `janssen` builds side by side on the Monte Carlo row of docs/benchmarks.md, interleaved.
 
 usage: simulate_ab.py BEFORE AFTER [--rounds 5] [--paths 2097152] [--threads 2]
 

@@ -53,7 +53,7 @@ double series_bias_tolerance(const SimulateArgs& a, const NoiseParameters& p) {
   double rel = 0;
   if (a.paths > 0) {
     rel = std::sqrt(2.0 / static_cast<double>(a.paths));
-    if (a.estimator == "control") rel /= 10;  // its SE is 3-6x smaller at the paper point
+    if (a.estimator == "control") rel /= 10;  // its SE is several times smaller (docs/benchmarks.md)
   } else {
     rel = INFINITY;
     for (double x : a.depths) {

@@ -14,9 +14,8 @@
 // fitted model at the data's depths (exact cell update of synthetic.hpp, cells <= `cell`), alpha
 // refitted to each, T* with the refitted alpha; p = (1 + #{T* >= T}) / (B + 1), uniform under the
 // model (tested). Verdict "rejected" when p <= level (false-alarm rate level when (B + 1) level is
-// an integer). Power, measured on silos drawn from the model with c x added to S (6 seeds, B = 99):
-// c = 0.3 per R is rejected in every silo at depths 12 and 20 R, c = 0.1 in 2 of 6 at 12 R; a
-// small trend is mimicked by a larger alpha (docs/estimation.md).
+// an integer). Its power against a trend c x added to S is in docs/estimation.md; a small trend
+// is mimicked by a larger alpha.
 #include <cstdint>
 #include <functional>
 #include <string>

@@ -10,9 +10,9 @@
 //   gamma_intensities (default): mu_I(h) = sqrt(I_G(h) / I_K(h)), both intensities from the gamma MLE
 //     (I_G(h) = h k_G / lambda_G^2 of the shear factors G_h): the model's own relation I = mu_I^2 I_K;
 //   sd_ratio (the paper's wording): mu_I(h) = sd(G_h) / sd(K_h), sample standard deviations.
-// Both estimate the same quantity. On synthetic data the sd ratio's intervals cover the truth only
-// about 92% of the time (the sample sd of a skewed law and its jackknife error are correlated),
-// the MLE ratio's about 95% (docs/estimation.md), hence the default. gamma_intensities needs
+// Both estimate the same quantity. On synthetic data the sd ratio's intervals under-cover (the
+// sample sd of a skewed law and its jackknife error are correlated), the MLE ratio's hold their
+// level (coverage in docs/estimation.md), hence the default. gamma_intensities needs
 // G_h >= 0 in every window (shear holding the material up); sd_ratio accepts any sign.
 //
 // Plateau: the averages of kappa_K(h), I_K(h), mu_I(h) over the grid points h in [h_lo, h_hi].
@@ -52,8 +52,8 @@ struct ScanOptions {
   double plateau_hi = 0.7;
   // Jackknife blocks B. 0 (default): automatic, B = floor(depth range / h_block) clamped to [3, 20],
   // h_block the longest plateau h, so that every block holds at least one window of every plateau h
-  // (shorter blocks leave the jackknife with fewer effective degrees of freedom than B - 1: at depth
-  // 5 R a fixed B = 20 covered 83% for kappa_K, docs/estimation.md), and at most 20 blocks, long
+  // (shorter blocks leave the jackknife with fewer effective degrees of freedom than B - 1 and its
+  // intervals under-cover, docs/estimation.md), and at most 20 blocks, long
   // against the windows. A fixed B >= 3 is used as given.
   int jackknife_blocks = 0;
   // Depth range of the windows (negative: first / last cross-section), see MovingAverageOptions.
