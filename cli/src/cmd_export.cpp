@@ -63,6 +63,7 @@ Loaded load(const std::string& path) {
 
 std::string g(double v) { return format_double(v); }
 
+// Over 80 lines: the .vtp XML with its point and cell arrays in file order (ParaView's PolyData layout).
 void write_vtk(std::ostream& os, const Loaded& L) {
   const md::Particles& p = L.rec.state.particles;
   const std::size_t n = p.size();

@@ -39,6 +39,7 @@ struct FillArgs {
   bool resume = false, force = false, quiet = false;
 };
 
+// Over 80 lines: the fill's setup, resume, run with checkpoints and progress, and output, sharing one SiloFill.
 void run_fill(const FillArgs& args, const std::string& command_line) {
   namespace fs = std::filesystem;
   const Scene scene = load_scene(args.scene, parse_overrides(args.sets));

@@ -57,6 +57,8 @@ std::string scene_text(const ImportArgs& a, std::size_t n, double r, double mass
       format_double(mass), format_double(a.gravity));
 }
 
+// Over 80 lines: the import's steps in order (particles, pair forces, wall forces, progress, state, file),
+// each reading the dump columns the next needs.
 void run_import(const ImportArgs& args) {
   namespace fs = std::filesystem;
   std::error_code ec;

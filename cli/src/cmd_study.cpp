@@ -66,6 +66,8 @@ std::vector<std::string> draw_figures(const fs::path& out, std::string& note) {
   return present;
 }
 
+// Over 80 lines: check every level's scene, run the task list over ranks, then rank 0's analysis and files; one
+// sequence that shares the levels, the folders and the progress reporter.
 void run_study(const StudyArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   if (a.design != "factorial" && a.design != "oat")

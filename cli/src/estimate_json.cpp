@@ -126,6 +126,7 @@ void alternative(JsonWriter& j, const AlternativeFit& a) {
 
 }  // namespace
 
+// Over 80 lines: the keys of estimates.json in file order, one line a key (docs/estimation.md lists them).
 void write_summary_json(std::ostream& out, const Summary& s) {
   JsonWriter j(out);
   j.begin_object();

@@ -57,6 +57,8 @@ double var_of(const std::vector<double>& v) {
 
 }  // namespace
 
+// Over 80 lines: the statistics in the order of stress_field_stats.json (interior rows, deviations, goodness of
+// fit on a thinned subsample, intensity in depth, wall columns); each step uses the previous one's rows.
 nlohmann::json analyse_k_field(const silo::StressFieldProfile& f, const silo::PileSnapshot& s, const silo::Measurement& m,
                                const FieldAnalysisOptions& o) {
   using nlohmann::json;

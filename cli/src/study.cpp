@@ -208,6 +208,7 @@ std::vector<StudyLevel> study_levels(const std::vector<StudyFactor>& factors, St
   return levels;
 }
 
+// Over 80 lines: one pass over the levels and the quantities that builds study.json and its tables in file order.
 nlohmann::json analyse_study(const StudyInput& in) {
   const int R = in.realizations;
   const std::size_t L = in.levels.size();

@@ -171,6 +171,8 @@ double gamma_log_likelihood(const std::vector<double>& values, double shape, dou
   return derivs(s, shape, rate, detection_limit).l;
 }
 
+// Over 80 lines: the checks, the safeguarded Newton iteration and the covariance at the optimum read as one
+// algorithm (docs/estimation.md).
 GammaFit fit_gamma(const std::vector<double>& values, const GammaMleOptions& options) {
   options.validate();
   if (values.size() < 2)

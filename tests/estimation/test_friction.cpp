@@ -18,7 +18,7 @@ TEST_CASE("solve_mu_m: inverts alpha_of to 1e-14 relative, including the paper's
     const double alpha = alpha_of(r[0], r[1], r[2], r[3]);
     CHECK(std::abs(solve_mu_m(alpha, r[0], r[1], r[3]) - r[2]) < 1e-14 * r[2]);
   }
-  // MATH.md's worked Tables 2-3: alpha = 3.617, 3.713, 2.916, 2.867 (4 printed digits).
+  // The paper's Tables 2-3 worked through: alpha = 3.617, 3.713, 2.916, 2.867 (4 printed digits).
   const double alpha_table[4] = {3.617, 3.713, 2.916, 2.867};
   for (int i = 0; i < 4; ++i)
     CHECK(alpha_of(rows[i][0], rows[i][1], rows[i][2], rows[i][3]) == Approx(alpha_table[i]).margin(5e-4));

@@ -25,7 +25,7 @@ TEST_CASE("predictions: S, windowed normal stress and K follow the closed forms 
     CHECK(pr.K_mean[i] == kK);
     CHECK(pr.K_sd[i] == Approx(std::sqrt(IK / h)).epsilon(1e-15));
   }
-  // Deep in the silo the mean normal wall stress tends to 1 / mu_m (MATH.md) and E S to alpha.
+  // Deep in the silo the mean normal wall stress tends to 1 / mu_m (docs/theory.md) and E S to alpha.
   CHECK(pr.normal_mean[3] == Approx(1 / mum).epsilon(1e-12));
   CHECK(pr.S_mean[3] == Approx(1 / p.P1()).epsilon(1e-12));
 }

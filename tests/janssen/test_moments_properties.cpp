@@ -81,7 +81,7 @@ TEST_CASE("moments: the covariance is symmetric, equals V on the diagonal and ob
 
 TEST_CASE("moments: a negative lag gives Cov[S(x), S(x + dx)] = exp(-P1 |dx|) V(x + dx), not eq 12 as printed",
           "[janssen]") {
-  // MATH.md: at x = 1, dx = -0.5 the correlation-like ratio Cov / V(x) is 0.128 (printed: 0.871).
+  // At x = 1, dx = -0.5 the correlation-like ratio Cov / V(x) is 0.128 (printed: 0.871).
   const auto p = NoiseParameters::from_kappa_lambda(0.297, 6.577162629757786);
   for (double x : {0.01, 1.0, 7.0, 300.0})
     for (double dx : {-0.5, -0.9 * x, 0.25, 3.0}) {

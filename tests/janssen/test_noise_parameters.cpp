@@ -11,7 +11,7 @@ using janssen::NoiseParameters;
 
 TEST_CASE("parameters: the paper's four parameters give kappa = kappa_K mu_m and I = I_K mu_I^2", "[janssen]") {
   // Paper Tables 2-3, e = 1.21: kappa_K = 0.90, I_K = 0.25, mu_m = 0.330, mu_I = 0.425
-  // (MATH.md: kappa = 0.2970, I = 0.04516, lambda = 6.577).
+  // (paper Table 2: kappa = 0.2970, I = 0.04516, lambda = 6.577).
   const auto p = NoiseParameters::from_paper(0.90, 0.25, 0.330, 0.425);
   CHECK(p.kappa() == Approx(0.297).epsilon(1e-15));
   CHECK(p.intensity() == Approx(0.25 * 0.425 * 0.425).epsilon(1e-15));

@@ -1,6 +1,6 @@
 // validate_moments: Monte Carlo against the closed forms on a grid of parameter points.
 //
-// Points: the paper's four (Tables 2 and 3; MATH.md "Tables 2 and 3"), lambda = 1e4 (nearly
+// Points: the paper's four (Tables 2 and 3), lambda = 1e4 (nearly
 // deterministic), lambda = 0.01 (very noisy), kappa = 2 with lambda = 0.5. Depths 0.1 to 20,
 // windows h = 0.2, 0.5, 0.8. For each solver (jump series: plain, randomized truncation, control
 // variate; grid with Richardson extrapolation; multilevel grid; CVODE) every quantity gets z = (MC - closed form) / SE. The grid scheme's
@@ -101,6 +101,7 @@ void add_result(std::vector<Check>& out, const Point& pt, const mc::MonteCarloRe
 
 }  // namespace
 
+// Over 80 lines: the list of solver runs, each with the settings its comment explains, reads as one table.
 int main(int argc, char** argv) {
   CLI::App app{"validate_moments: Monte Carlo solvers against the closed-form moments"};
   bool quick = false;
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
 
   try {
     const auto t_start = std::chrono::steady_clock::now();
-    // Paper Tables 2 and 3 (MATH.md): kappa = kappa_K mu_m, I = mu_I^2 I_K; lambda = kappa / I.
+    // Paper Tables 2 and 3: kappa = kappa_K mu_m, I = mu_I^2 I_K; lambda = kappa / I.
     const std::vector<Point> points = {
         {"paper e=1.21", NoiseParameters::from_kappa_intensity(0.2970, 0.04516)},
         {"paper e=2.25", NoiseParameters::from_kappa_intensity(0.2884, 0.04182)},
@@ -176,7 +177,7 @@ int main(int argc, char** argv) {
       // Streaming series estimators (no raw moments; skewness not computed, so points with
       // lambda < 0.1, whose rare-jump estimates the skewness rule screens, are left out):
       // randomized truncation (unbiased), and the control variate with a bias tolerance 10x
-      // tighter (its SE is 3-6x smaller).
+      // tighter (its SE is several times smaller, docs/benchmarks.md).
       if (pt.p.lambda() >= 0.1) {
         mc::MomentRequest sreq = req;
         sreq.max_raw_moment = 0;
