@@ -6,6 +6,8 @@
 #   ./run.sh validate   build and run the long validation runs and the browser check (ctest -L 'long|browser')
 #   ./run.sh sanitize   clang-14 ASan+UBSan build (preset sanitize, build-sanitize/), unit tests under it
 #   ./run.sh fuzz       the same build, each libFuzzer target for FUZZ_SECONDS (default 20) and its regressions
+#   ./run.sh format-check   list the C++ files clang-format-14 (.clang-format) would change [FILE...]; not in CI
+#   ./run.sh function-sizes list the functions over 80 lines (clang-tidy-14 readability-function-size) [FILE...]
 # Environment: BUILD_DIR (default build), JOBS (default nproc), CMAKE_ARGS (extra configure flags).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -16,10 +18,11 @@ PACKAGES=(cmake g++ ninja-build pkg-config libeigen3-dev libboost-dev libsundial
           python3-dev pybind11-dev python3-pybind11 python3-pytest)  # the Python module (python/, docs/python.md)
 VALIDATE_PACKAGES=(chromium)  # ./run.sh validate: the report in headless Chromium (ctest label browser)
 SANITIZE_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)  # ./run.sh sanitize / fuzz: clang, libFuzzer, OpenMP
+STYLE_PACKAGES=(clang-format-14 clang-tidy-14)  # ./run.sh format-check / function-sizes
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
-usage() { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
 
 install_packages() {
   local missing=() p
@@ -80,6 +83,33 @@ case "$cmd" in
       echo "== $b"
       "$b"
     done
+    ;;
+  format-check)
+    install_packages "${STYLE_PACKAGES[@]}"
+    files=("$@")
+    [ ${#files[@]} -gt 0 ] || mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h')
+    differ=0
+    for f in "${files[@]}"; do
+      n=$(clang-format-14 --style=file "$f" | diff "$f" - | grep -c '^[<>]' || true)
+      [ "$n" -eq 0 ] || { echo "$f: $n lines differ"; differ=$((differ + 1)); }
+    done
+    echo "format-check: $differ of ${#files[@]} files differ from .clang-format (clang-format-14 -i FILE applies it)"
+    ;;
+  function-sizes)
+    install_packages "${PACKAGES[@]}" "${STYLE_PACKAGES[@]}"
+    [ -f "$BUILD_DIR/compile_commands.json" ] || cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
+    files=("$@")
+    [ ${#files[@]} -gt 0 ] ||
+      mapfile -t files < <(git ls-files 'janssen/*.cpp' 'estimation/*.cpp' 'md/*.cpp' 'silo/*.cpp' 'cli/*.cpp' 'validation/*.cpp')
+    printf '%s\n' "${files[@]}" |
+      xargs -P "$JOBS" -n 4 clang-tidy-14 -p "$BUILD_DIR" --quiet --checks='-*,readability-function-size' \
+        --header-filter='/(janssen|estimation|md|silo|cli|validation)/' \
+        --config='{CheckOptions: [{key: readability-function-size.LineThreshold, value: 80}]}' 2>/dev/null |
+      awk -v root="$PWD/" '{ loc = $1; sub(root, "", loc); sub(/:$/, "", loc) }
+           /warning: function .*readability-function-size/ { split($0, q, "'"'"'"); name[loc] = q[2] }
+           / note: [0-9]+ lines including/ { size[loc] = $3 }
+           END { for (l in size) print size[l], l, name[l] }' |
+      sort -u | sort -k1,1nr
     ;;
   *)
     usage
