@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "timed steps at dt = 1e-5 s")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   app.add_option("--seed", seed, "seed of the bed's Philox streams");
+  std::string law = "linear";
+  app.add_option("--normal-law", law, "normal contact law (settling and timed steps): linear, hertz or walton_braun")
+      ->check(CLI::IsMember({"linear", "hertz", "walton_braun"}));
   std::string bed;
   app.add_option("--bed", bed, "settled-bed file: loaded if it exists (no settling), else written after settling");
   CLI11_PARSE(app, argc, argv);
@@ -119,8 +122,9 @@ int main(int argc, char** argv) {
 
     md::Options o;
     o.threads = threads;
-    std::printf("shape: %s\naspect: %.17g\nparticles: %zu\nsilo_width_m: %.17g\nthreads: %d\n", shape.c_str(), aspect,
-                particles, width, threads);
+    o.normal_law = law == "hertz" ? md::NormalLaw::hertz : law == "walton_braun" ? md::NormalLaw::walton_braun : md::NormalLaw::linear;
+    std::printf("shape: %s\naspect: %.17g\nparticles: %zu\nsilo_width_m: %.17g\nthreads: %d\nnormal_law: %s\n", shape.c_str(),
+                aspect, particles, width, threads, law.c_str());
     md::State bed_state;
     const bool loaded = !bed.empty() && load_bed(bed, bed_state);
     if (loaded && (bed_state.shape != kind || bed_state.particles.size() != particles))

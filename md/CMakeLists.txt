@@ -3,6 +3,7 @@
 add_library(janssen_md
   src/material.cpp
   src/options.cpp
+  src/contact_laws.cpp
   src/walls.cpp
   src/system.cpp
   src/neighbours.cpp
@@ -19,7 +20,7 @@ target_include_directories(janssen_md PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(janssen_md
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMP::OpenMP_CXX)
+  PRIVATE OpenMP::OpenMP_CXX Boost::headers)
 janssen_warnings(janssen_md)
 install(TARGETS janssen_md EXPORT JanssenTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -87,6 +87,7 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
     r.progress = fill.progress();
     r.fill = fill_opt;
     r.material = scene.material;
+    r.engine = scene.engine;
     r.scene_text = scene.text;
     r.provenance = prov;
     r.provenance.wall_time_seconds = base_wall + elapsed();
@@ -140,9 +141,18 @@ void run_fill(const FillArgs& args, const std::string& command_line) {
   silo::write_filling(args.out, record());
   fs::remove(checkpoint, ec);
   const auto& p = fill.progress();
-  if ((tty && !args.quiet) || !p.relaxed)
-    std::fprintf(stderr, "janssen fill: %s: %llu particles, %.3f s simulated, %llu steps, %llu timeouts, KE %.3e J, %s, %.1f s wall\n",
-                 args.out.c_str(), (unsigned long long)p.dropped, p.time, (unsigned long long)p.steps,
+  const double R = fill_opt.half_width;
+  const std::string stop =
+      p.drip_stop == silo::DripStop::target_height
+          ? fmt::format("drip stopped at particles.target_height: top surface {:.3f} R >= {:g} R", p.stop_surface_height / R,
+                        fill_opt.target_height)
+      : fill_opt.target_height > 0
+          ? fmt::format("drip stopped at particles.count = {} below particles.target_height (top surface {:.3f} R < {:g} R)",
+                        fill_opt.particles, p.stop_surface_height / R, fill_opt.target_height)
+          : fmt::format("drip stopped at particles.count = {}", fill_opt.particles);
+  if ((tty && !args.quiet) || !p.relaxed || (fill_opt.target_height > 0 && !args.quiet))
+    std::fprintf(stderr, "janssen fill: %s: %llu particles (%s), %.3f s simulated, %llu steps, %llu timeouts, KE %.3e J, %s, %.1f s wall\n",
+                 args.out.c_str(), (unsigned long long)p.dropped, stop.c_str(), p.time, (unsigned long long)p.steps,
                  (unsigned long long)p.timeouts, p.kinetic_energy,
                  p.relaxed ? "relaxed" : "NOT relaxed (relax.max_time reached)", base_wall + elapsed());
 }

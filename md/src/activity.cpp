@@ -30,13 +30,13 @@ void System::Impl::refresh_activity() {
       active.push_back(static_cast<std::uint32_t>(k));
       pair_frozen[k] = 0;
     } else if (!pair_frozen[k]) {
-      double xi = spring[k];
-      pair_kernel<S>(k, 0.0, &xi, false);
+      double xi = spring[k], h = hist[k];
+      pair_kernel<S>(k, 0.0, &xi, &h, false);
       pair_frozen[k] = 1;
     }
   }
   border.clear();
-  std::vector<double> ws(nw);
+  std::vector<double> ws(nw), wh(nw);
   for (std::size_t q = 0; q < n; ++q) {
     if (!asleep[q]) {
       walls_frozen[q] = 0;
@@ -44,8 +44,9 @@ void System::Impl::refresh_activity() {
     }
     if (!walls_frozen[q] && nw > 0) {
       std::copy(wall_spring.begin() + q * nw, wall_spring.begin() + (q + 1) * nw, ws.begin());
+      std::copy(wall_hist.begin() + q * nw, wall_hist.begin() + (q + 1) * nw, wh.begin());
       double fx, fy, t;
-      particle_forces<S>(q, 0.0, ws.data(), fx, fy, t);
+      particle_forces<S>(q, 0.0, ws.data(), wh.data(), fx, fy, t);
     }
     walls_frozen[q] = 1;
     bool edge = false;
@@ -113,10 +114,11 @@ void System::Impl::apply_wakes() {
   }
 }
 
-template void System::Impl::refresh_activity<detail::DiskShape>();
-template void System::Impl::refresh_activity<detail::EllipseShape>();
-template void System::Impl::apply_wakes<detail::DiskShape>();
-template void System::Impl::apply_wakes<detail::EllipseShape>();
+#define JANSSEN_MD_INSTANTIATE(K)                       \
+  template void System::Impl::refresh_activity<K>(); \
+  template void System::Impl::apply_wakes<K>();
+JANSSEN_MD_FOR_EACH_KERNEL(JANSSEN_MD_INSTANTIATE)
+#undef JANSSEN_MD_INSTANTIATE
 
 void System::set_sleeping(std::size_t i, bool asleep) {
   Impl& m = *impl_;

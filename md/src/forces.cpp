@@ -8,8 +8,10 @@
 namespace janssen::md {
 
 // The ellipse pair past the cheap rejections (out of line, see JANSSEN_MD_NOINLINE).
-void System::Impl::ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k, bool write_records,
-                                               double rx, double ry, double d2, double l0, const PwMatrix& G0) {
+template <class S>
+void System::Impl::ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k, double* hist_k,
+                                               bool write_records, double rx, double ry, double d2, double l0,
+                                               const PwMatrix& G0) {
   const std::uint32_t i = pair_i[k], j = pair_j[k];
   ContactGeometry g;
   g = ellipse_ellipse_contact_past_rejection(
@@ -17,10 +19,10 @@ void System::Impl::ellipse_pair_past_rejection(std::size_t k, double dt, double*
       options.ellipse_force == EllipseForce::line_of_centres, options.pw_max_iterations, options.pw_tolerance);
   if (write_records) lambda[k] = g.lambda;
   if (!g.touching) {
-    clear_pair(k, spring_k);
+    clear_pair<S>(k, spring_k, hist_k);
     return;
   }
-  pair_force_from(k, i, j, g, dt, spring_k);
+  pair_force_from<S>(k, i, j, g, dt, spring_k, hist_k);
 }
 
 // Every active pair (one with an awake particle), shared among the threads of the enclosing
@@ -31,7 +33,7 @@ void System::Impl::pair_forces(double dt) {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
     const std::size_t k = active[static_cast<std::size_t>(kk)];
-    pair_kernel<S>(k, dt, &spring[k], true);
+    pair_kernel<S>(k, dt, &spring[k], &hist[k], true);
   }
 }
 
@@ -40,31 +42,32 @@ template <class S>
 void System::Impl::evaluate_views() {
   const std::size_t n = p.size(), nw = walls.size();
   if (!neighbours_valid) rebuild();
-  std::vector<double> springs = spring, wsprings = wall_spring, lambdas = lambda;
-  for (std::size_t k = 0; k < pair_i.size(); ++k) pair_kernel<S>(k, 0.0, &springs[k], false);
+  std::vector<double> springs = spring, hists = hist, wsprings = wall_spring, whists = wall_hist, lambdas = lambda;
+  for (std::size_t k = 0; k < pair_i.size(); ++k) pair_kernel<S>(k, 0.0, &springs[k], &hists[k], false);
   for (std::size_t q = 0; q < n; ++q) {
     double fx, fy, t;
-    particle_forces<S>(q, 0.0, nw ? &wsprings[q * nw] : nullptr, fx, fy, t);
+    particle_forces<S>(q, 0.0, nw ? &wsprings[q * nw] : nullptr, nw ? &whists[q * nw] : nullptr, fx, fy, t);
   }
   lambda = lambdas;
   view_fresh = true;
 }
 
-template void System::Impl::pair_forces<detail::DiskShape>(double);
-template void System::Impl::pair_forces<detail::EllipseShape>(double);
+#define JANSSEN_MD_INSTANTIATE(K) template void System::Impl::pair_forces<K>(double);
+JANSSEN_MD_FOR_EACH_KERNEL(JANSSEN_MD_INSTANTIATE)
+#undef JANSSEN_MD_INSTANTIATE
+#define JANSSEN_MD_INSTANTIATE(K)                                                                             \
+  template void System::Impl::ellipse_pair_past_rejection<K>(std::size_t, double, double*, double*, bool, double, \
+                                                             double, double, double, const PwMatrix&);
+JANSSEN_MD_FOR_EACH_KERNEL(JANSSEN_MD_INSTANTIATE)
+#undef JANSSEN_MD_INSTANTIATE
 
 std::vector<Contact> System::contacts() const {
   Impl& m = *impl_;
   const std::size_t n = m.p.size(), nw = m.walls.size();
-  if (!m.view_fresh) {
-    if (m.shape == ShapeKind::disk)
-      m.evaluate_views<detail::DiskShape>();
-    else
-      m.evaluate_views<detail::EllipseShape>();
-  }
+  if (!m.view_fresh) m.with_kernel([&m](auto k) { m.evaluate_views<decltype(k)>(); });
   std::vector<Contact> out;
   auto emit = [&](ContactKind kind, std::uint32_t i, std::uint32_t j, const Impl::ContactView& v, double xi,
-                  double lam) {
+                  double lam, double eps_max) {
     Contact c;
     c.kind = kind;
     c.i = i;
@@ -80,17 +83,18 @@ std::vector<Contact> System::contacts() const {
     c.fy = -v.fn * v.ny + v.ft * v.nx;
     c.tangential_displacement = xi;
     c.lambda = lam;
+    c.overlap_history = eps_max;
     out.push_back(c);
   };
   for (std::size_t k = 0; k < m.pair_i.size(); ++k)
     if (m.pair_touch[k])
       emit(ContactKind::particle_particle, m.pair_i[k], m.pair_j[k], m.pair_view[k], m.spring[k],
-           m.shape == ShapeKind::ellipse ? m.lambda[k] : 0.5);
+           m.shape == ShapeKind::ellipse ? m.lambda[k] : 0.5, m.hist[k]);
   for (std::size_t q = 0; q < n; ++q)
     for (std::size_t w = 0; w < nw; ++w)
       if (m.wall_touch[q * nw + w])
         emit(ContactKind::particle_wall, static_cast<std::uint32_t>(q), static_cast<std::uint32_t>(w),
-             m.wall_view[q * nw + w], m.wall_spring[q * nw + w], 0.5);
+             m.wall_view[q * nw + w], m.wall_spring[q * nw + w], 0.5, m.wall_hist[q * nw + w]);
   return out;
 }
 

@@ -47,7 +47,7 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
     const std::size_t q = awake[static_cast<std::size_t>(qq)];
     double fx, fy, t;
-    particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, fx, fy, t);
+    particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, nw ? &wall_hist[q * nw] : nullptr, fx, fy, t);
     p.fx[q] = fx;
     p.fy[q] = fy;
     p.torque[q] = t;
@@ -149,10 +149,7 @@ void System::Impl::run(std::uint64_t nsteps) {
 
 void System::step(std::uint64_t n) {
   if (n == 0) return;
-  if (impl_->shape == ShapeKind::disk)
-    impl_->run<detail::DiskShape>(n);
-  else
-    impl_->run<detail::EllipseShape>(n);
+  impl_->with_kernel([this, n](auto k) { impl_->run<decltype(k)>(n); });
   impl_->steps += n;
   impl_->time += static_cast<double>(n) * impl_->options.time_step;  // t = steps dt (no drift)
   impl_->view_fresh = true;

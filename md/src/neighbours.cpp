@@ -89,8 +89,9 @@ void System::Impl::carry_records(std::vector<std::uint32_t>& nstart, std::vector
   const std::size_t n = p.size(), np = nj.size();
   std::vector<std::uint32_t>& ni = sc_i;
   ni.resize(np);
-  std::vector<double>&nspring = sc_spring, &nlambda = sc_lambda;
+  std::vector<double>&nspring = sc_spring, &nhist = sc_hist, &nlambda = sc_lambda;
   nspring.assign(np, 0.0);
+  nhist.assign(np, 0.0);
   nlambda.assign(np, 0.5);
   // Frozen pairs (two sleepers) keep their at-rest force and view: re-evaluating them would give
   // the same bits (same positions, spring and lambda), so carrying them only saves the work.
@@ -111,6 +112,7 @@ void System::Impl::carry_records(std::vector<std::uint32_t>& nstart, std::vector
       while (o < oend && pair_j[o] < nj[k]) ++o;
       if (o < oend && pair_j[o] == nj[k]) {
         nspring[k] = spring[o];
+        nhist[k] = hist[o];
         nlambda[k] = lambda[o];
         if (o < pair_frozen.size() && pair_frozen[o]) {
           nforce[k] = pair_force[o];
@@ -125,6 +127,7 @@ void System::Impl::carry_records(std::vector<std::uint32_t>& nstart, std::vector
   pair_i.swap(ni);
   pair_j.swap(nj);
   spring.swap(nspring);
+  hist.swap(nhist);
   lambda.swap(nlambda);
   pair_force.swap(nforce);
   pair_view.swap(nview);

@@ -31,6 +31,8 @@ void Options::validate() const {
   require(std::isfinite(wake_speed) && wake_speed >= 0, "wake_speed", wake_speed, "a finite value >= 0 [m/s] (0: off)");
   const auto integ = static_cast<int>(integrator);
   require(integ >= 0 && integ <= 2, "integrator", integ, "velocity_verlet, symplectic_euler or explicit_euler");
+  const auto law = static_cast<int>(normal_law);
+  require(law >= 0 && law <= 2, "normal_law", law, "linear, hertz or walton_braun");
   const auto slip = static_cast<int>(tangential_slip);
   require(slip >= 0 && slip <= 1, "tangential_slip", slip, "reset_to_cap or no_reset");
   const auto ef = static_cast<int>(ellipse_force);

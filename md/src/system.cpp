@@ -15,6 +15,80 @@ namespace janssen::md {
 using detail::num;
 using ContactView = detail::ContactView;
 
+namespace {
+
+// Velocity-Verlet limit of x'' + g x' + w^2 x = 0 (g from the half-step velocity):
+// dt < 2/w (sqrt(1 + z^2) - z), z = g / (2 w).
+double damped_verlet_limit(double w2, double g) {
+  const double w = std::sqrt(w2), z = g / (2 * w);
+  return 2 / w * (std::sqrt(1 + z * z) - z);
+}
+
+// The normal stiffness and damping each law's stability bound takes [N/m, kg/s]: linear k, nu;
+// hertz the tangent stiffness (3/2) k_h eps_max^(1/2) and the Tsuji damping eta eps_max^(1/4) at the
+// largest expected overlap eps_max = Material::hertz_max_overlap; walton_braun the unloading k2
+// (no viscous damping). kt: the tangential spring at that overlap.
+struct BoundStiffness {
+  double kn, nu_pair, nu_wall, kt;
+};
+BoundStiffness bound_stiffness(const Material& mt, const ContactLaws& L) {
+  switch (L.normal_law) {
+    case NormalLaw::hertz: {
+      const double e = mt.hertz_max_overlap, kn = 1.5 * L.hertz_pair.stiffness * std::sqrt(e), q = std::sqrt(std::sqrt(e));
+      return {kn, L.hertz_pair.damping * q, L.hertz_wall.damping * q, L.hertz_pair.tangential_ratio * kn};
+    }
+    case NormalLaw::walton_braun:
+      return {L.walton_braun.unloading, 0.0, 0.0, L.walton_braun.tangential_stiffness};
+    default:
+      return {L.linear.stiffness, L.linear.damping, L.linear.damping, L.linear.tangential_stiffness};
+  }
+}
+
+// The inverse effective masses of a pair of congruent particles and of one against a wall, for the
+// normal (lever a - b) and the tangential (lever a) modes [1/kg].
+struct InverseMasses {
+  double pn, pt, wn, wt;
+};
+InverseMasses inverse_masses(const Material& mt, double a, double b) {
+  const double m = mt.mass, I = m * (a * a + b * b) / 4;
+  const double ln2 = (a - b) * (a - b), lt2 = a * a;  // lever arms^2: normal force <= a - b, tangential <= a
+  return {2 / m + 2 * ln2 / I, 2 / m + 2 * lt2 / I, 1 / m + ln2 / I, 1 / m + lt2 / I};
+}
+
+}  // namespace
+
+namespace detail {
+
+double stable_time_step(const Material& mt, const ContactLaws& L, double a, double b) {
+  const BoundStiffness s = bound_stiffness(mt, L);
+  const InverseMasses r = inverse_masses(mt, a, b);
+  return std::min({damped_verlet_limit(s.kn * r.pn, s.nu_pair * r.pn),
+                   damped_verlet_limit(s.kt * r.pt, L.pair_tangential.damping * r.pt),
+                   damped_verlet_limit(s.kn * r.wn, s.nu_wall * r.wn),
+                   damped_verlet_limit(s.kt * r.wt, L.wall_tangential.damping * r.wt)});
+}
+
+double contact_time(const Material& mt, const ContactLaws& L, double a, double b) {
+  const double pn = inverse_masses(mt, a, b).pn;
+  if (L.normal_law == NormalLaw::walton_braun)  // half a period on each branch
+    return M_PI / 2 * (1 / std::sqrt(L.walton_braun.loading * pn) + 1 / std::sqrt(L.walton_braun.unloading * pn));
+  return M_PI / std::sqrt(bound_stiffness(mt, L).kn * pn);
+}
+
+std::string stability_basis(const Material& mt, const ContactLaws& L) {
+  const BoundStiffness s = bound_stiffness(mt, L);
+  switch (L.normal_law) {
+    case NormalLaw::hertz:
+      return "normal law hertz: stiffness (3/2) k_h eps_max^(1/2) = " + num(s.kn) +
+             " N/m at Material::hertz_max_overlap eps_max = " + num(mt.hertz_max_overlap) + " m";
+    case NormalLaw::walton_braun:
+      return "normal law walton_braun: unloading stiffness k2 = k1 / restitution^2 = " + num(s.kn) + " N/m";
+    default: return "normal law linear: stiffness k = " + num(s.kn) + " N/m";
+  }
+}
+
+}  // namespace detail
+
 void System::Impl::check_time_step() const {
   if (options.allow_unstable_time_step) return;
   const double limit = options.max_time_step_fraction * min_stable_step;
@@ -22,15 +96,19 @@ void System::Impl::check_time_step() const {
     throw std::invalid_argument(
         "janssen::md::System: Options::time_step = " + num(options.time_step) +
         " s is unstable: expected <= max_time_step_fraction * (Verlet limit of the stiffest damped contact mode, " +
-        num(min_stable_step) + " s) = " + num(limit) + " s (contact time " + num(contact_time()) +
-        " s); set Options::allow_unstable_time_step = true to override");
+        num(min_stable_step) + " s) = " + num(limit) + " s (" + detail::stability_basis(material, laws) +
+        "; contact time " + num(contact_time()) + " s); set Options::allow_unstable_time_step = true to override");
 }
 void System::Impl::configure() {
   material.validate();
   options.validate();
-  if (p.size() == 0) {
-    min_contact_time = pair_contact_time(material, 1.0, 1.0);
-    min_stable_step = pair_stable_time_step(material, 1.0, 1.0);
+  laws = make_contact_laws(material, options);
+  // The bounds over the particles present (a = b = 1 while empty; the disk values do not depend on size).
+  min_contact_time = detail::contact_time(material, laws, 1.0, 1.0);
+  min_stable_step = detail::stable_time_step(material, laws, 1.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    min_contact_time = std::min(min_contact_time, detail::contact_time(material, laws, p.a[i], p.b[i]));
+    min_stable_step = std::min(min_stable_step, detail::stable_time_step(material, laws, p.a[i], p.b[i]));
   }
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const double nn = walls[w].nx * walls[w].nx + walls[w].ny * walls[w].ny;
@@ -40,32 +118,16 @@ void System::Impl::configure() {
                                   ") and a finite offset (" + num(walls[w].offset) + ")");
   }
   check_time_step();
-  laws = make_contact_laws(material, options);
 }
 
-double pair_contact_time(const Material& material, double a, double b) {
-  const double m = material.mass, I = m * (a * a + b * b) / 4;
-  const double lever = a - b;  // largest distance from a centre to the line of the normal force
-  return M_PI / std::sqrt(material.normal_stiffness * (2 / m + 2 * lever * lever / I));
+double pair_contact_time(const Material& material, double a, double b, const Options& options) {
+  material.validate();
+  return detail::contact_time(material, make_contact_laws(material, options), a, b);
 }
 
-namespace {
-// Velocity-Verlet limit of x'' + g x' + w^2 x = 0 (g from the half-step velocity):
-// dt < 2/w (sqrt(1 + z^2) - z), z = g / (2 w).
-double damped_verlet_limit(double w2, double g) {
-  const double w = std::sqrt(w2), z = g / (2 * w);
-  return 2 / w * (std::sqrt(1 + z * z) - z);
-}
-}  // namespace
-
-double pair_stable_time_step(const Material& mt, double a, double b) {
-  const double m = mt.mass, I = m * (a * a + b * b) / 4, k = mt.normal_stiffness, kt = mt.tangential_ratio * k;
-  const double ln2 = (a - b) * (a - b), lt2 = a * a;  // lever arms^2: normal force <= a - b, tangential <= a
-  const double pn = 2 / m + 2 * ln2 / I, pt = 2 / m + 2 * lt2 / I;  // 1/m_eff of a pair
-  const double wn = 1 / m + ln2 / I, wt = 1 / m + lt2 / I;          // 1/m_eff against a wall
-  return std::min({damped_verlet_limit(k * pn, mt.normal_damping * pn), damped_verlet_limit(kt * pt, 0.0),
-                   damped_verlet_limit(k * wn, mt.normal_damping * wn),
-                   damped_verlet_limit(kt * wt, mt.wall_tangential_damping * wt)});
+double pair_stable_time_step(const Material& material, double a, double b, const Options& options) {
+  material.validate();
+  return detail::stable_time_step(material, make_contact_laws(material, options), a, b);
 }
 
 System::System(ShapeKind shape, const Material& material, const Options& options, std::vector<Wall> walls)
@@ -89,6 +151,7 @@ void System::Impl::restore_records(const State& state) {
         throw std::invalid_argument("janssen::md::System: state.contacts entry with wall id " +
                                     std::to_string(c.j) + " >= " + std::to_string(walls.size()));
       wall_spring[c.i * walls.size() + c.j] = c.tangential_displacement;
+      wall_hist[c.i * walls.size() + c.j] = c.overlap_history;
       continue;
     }
     const auto b = pair_j.begin() + start[c.i], e = pair_j.begin() + start[c.i + 1];
@@ -98,6 +161,7 @@ void System::Impl::restore_records(const State& state) {
                                   std::to_string(c.j) + ") is not within the neighbour cutoff of the state");
     const std::size_t k = static_cast<std::size_t>(it - pair_j.begin());
     spring[k] = c.tangential_displacement;
+    hist[k] = c.overlap_history;
     lambda[k] = c.lambda;
   }
 }
@@ -114,8 +178,8 @@ System::System(const State& state, const Material& material, const Options& opti
                                 "length " + std::to_string(n));
   m.p = s;
   for (std::size_t i = 0; i < n; ++i) {
-    m.min_contact_time = std::min(m.min_contact_time, pair_contact_time(material, s.a[i], s.b[i]));
-    m.min_stable_step = std::min(m.min_stable_step, pair_stable_time_step(material, s.a[i], s.b[i]));
+    m.min_contact_time = std::min(m.min_contact_time, detail::contact_time(m.material, m.laws, s.a[i], s.b[i]));
+    m.min_stable_step = std::min(m.min_stable_step, detail::stable_time_step(m.material, m.laws, s.a[i], s.b[i]));
   }
   m.check_time_step();
   m.time = state.time;
@@ -123,6 +187,7 @@ System::System(const State& state, const Material& material, const Options& opti
   m.shape_m.resize(m.shape == ShapeKind::ellipse ? n : 0);
   for (std::size_t i = 0; i < n; ++i) m.update_shape(i);
   m.wall_spring.assign(n * m.walls.size(), 0.0);
+  m.wall_hist.assign(n * m.walls.size(), 0.0);
   m.wall_view.assign(n * m.walls.size(), ContactView{0, 0, 0, 0, 0, 0, 0});
   m.wall_touch.assign(n * m.walls.size(), 0);
   m.asleep.assign(n, 0);
@@ -195,11 +260,11 @@ std::size_t System::add_particle(const ParticleSpec& s) {
   Impl& m = *impl_;
   Particles& p = m.p;
   const double mass = m.material.mass;
-  const double step_limit = pair_stable_time_step(m.material, s.a, s.b);
+  const double step_limit = detail::stable_time_step(m.material, m.laws, s.a, s.b);
   if (step_limit < m.min_stable_step) {  // a stiffer shape: the time step must still be stable for it
     const double old = m.min_stable_step, old_tc = m.min_contact_time;
     m.min_stable_step = step_limit;
-    m.min_contact_time = std::min(m.min_contact_time, pair_contact_time(m.material, s.a, s.b));
+    m.min_contact_time = std::min(m.min_contact_time, detail::contact_time(m.material, m.laws, s.a, s.b));
     try {
       m.check_time_step();
     } catch (const std::invalid_argument& e) {
@@ -225,6 +290,7 @@ std::size_t System::add_particle(const ParticleSpec& s) {
   if (m.shape == ShapeKind::ellipse) m.shape_m.push_back(shape_matrix(s.a, s.b, s.angle));
   for (std::size_t w = 0; w < m.walls.size(); ++w) {
     m.wall_spring.push_back(0.0);
+    m.wall_hist.push_back(0.0);
     m.wall_view.push_back(ContactView{0, 0, 0, 0, 0, 0, 0});
     m.wall_touch.push_back(0);
   }
@@ -272,16 +338,19 @@ State System::state() const {
   s.time = m.time;
   s.steps = m.steps;
   if (m.sleepers > 0) s.sleeping = m.asleep;
-  // Records that differ from the fresh-contact defaults (xi = 0, lambda = 0.5).
+  // Records that differ from the fresh-contact defaults (xi = 0, lambda = 0.5, eps_max = 0).
   for (std::size_t k = 0; k < m.pair_i.size(); ++k)
-    if (m.spring[k] != 0.0 || m.lambda[k] != 0.5)
-      s.contacts.push_back({ContactKind::particle_particle, m.pair_i[k], m.pair_j[k], m.spring[k], m.lambda[k]});
+    if (m.spring[k] != 0.0 || m.lambda[k] != 0.5 || m.hist[k] != 0.0)
+      s.contacts.push_back(
+          {ContactKind::particle_particle, m.pair_i[k], m.pair_j[k], m.spring[k], m.lambda[k], m.hist[k]});
   const std::size_t nw = m.walls.size();
   for (std::size_t q = 0; q < m.p.size(); ++q)
-    for (std::size_t w = 0; w < nw; ++w)
-      if (m.wall_spring[q * nw + w] != 0.0)
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::size_t slot = q * nw + w;
+      if (m.wall_spring[slot] != 0.0 || m.wall_hist[slot] != 0.0)
         s.contacts.push_back({ContactKind::particle_wall, static_cast<std::uint32_t>(q),
-                              static_cast<std::uint32_t>(w), m.wall_spring[q * nw + w], 0.5});
+                              static_cast<std::uint32_t>(w), m.wall_spring[slot], 0.5, m.wall_hist[slot]});
+    }
   return s;
 }
 

@@ -38,6 +38,25 @@ struct DiskShape {
 struct EllipseShape {
   static constexpr bool is_ellipse = true;
 };
+// Kernel policy: a shape and a normal law, so that the law is chosen once per step() call and the
+// pair loop holds no branch on it.
+template <class Shape, NormalLaw L>
+struct Kernel {
+  static constexpr bool is_ellipse = Shape::is_ellipse;
+  static constexpr NormalLaw law = L;
+  // Per-contact overlap record: walton_braun eps_max, hertz the last overlap.
+  static constexpr bool has_history = L != NormalLaw::linear;
+};
+using DiskLinear = Kernel<DiskShape, NormalLaw::linear>;
+using DiskHertz = Kernel<DiskShape, NormalLaw::hertz>;
+using DiskWaltonBraun = Kernel<DiskShape, NormalLaw::walton_braun>;
+using EllipseLinear = Kernel<EllipseShape, NormalLaw::linear>;
+using EllipseHertz = Kernel<EllipseShape, NormalLaw::hertz>;
+using EllipseWaltonBraun = Kernel<EllipseShape, NormalLaw::walton_braun>;
+// X(K) for every kernel policy K (explicit instantiations).
+#define JANSSEN_MD_FOR_EACH_KERNEL(X)                                                                    \
+  X(detail::DiskLinear) X(detail::DiskHertz) X(detail::DiskWaltonBraun) X(detail::EllipseLinear) \
+      X(detail::EllipseHertz) X(detail::EllipseWaltonBraun)
 
 // Per-pair result of the force loop: force on i and the torques on i and j.
 struct PairForce {
@@ -49,6 +68,12 @@ struct ContactView {
 };
 
 inline std::string num(double v) { return format_number(v); }
+
+// The bounds of system.hpp's pair_contact_time / pair_stable_time_step for laws already made, and
+// what the bound of the law rests on, for the error message (system.cpp).
+double stable_time_step(const Material& material, const ContactLaws& laws, double a, double b);
+double contact_time(const Material& material, const ContactLaws& laws, double a, double b);
+std::string stability_basis(const Material& material, const ContactLaws& laws);
 
 }  // namespace detail
 
@@ -74,6 +99,7 @@ struct System::Impl {
   std::vector<std::uint32_t> start;       // n + 1
   std::vector<std::uint32_t> pair_i, pair_j;
   std::vector<double> spring;             // Cundall-Strack xi [m]; 0 when not touching
+  std::vector<double> hist;               // normal-law history (walton_braun eps_max [m]); 0 when not touching
   std::vector<double> lambda;             // PW maximiser; 0.5 when bounding circles apart
   std::vector<PairForce> pair_force;
   std::vector<ContactView> pair_view;
@@ -84,6 +110,7 @@ struct System::Impl {
 
   // Wall records: index i * walls.size() + w.
   std::vector<double> wall_spring;
+  std::vector<double> wall_hist;
   std::vector<ContactView> wall_view;
   std::vector<std::uint32_t> wall_touch;
 
@@ -92,7 +119,7 @@ struct System::Impl {
   std::vector<double> thread_max;  // per-thread scratch, padded to 8 doubles against false sharing
   // rebuild() scratch (swapped with the live arrays)
   std::vector<std::uint32_t> sc_start, sc_j, sc_i, sc_cell_of, sc_cell_start, sc_items, sc_touch;
-  std::vector<double> sc_spring, sc_lambda;
+  std::vector<double> sc_spring, sc_hist, sc_lambda;
   std::vector<PairForce> sc_force;
   std::vector<ContactView> sc_view;
   std::vector<std::uint8_t> sc_frozen;
@@ -115,6 +142,21 @@ struct System::Impl {
   double min_contact_time = 0, min_stable_step = 0;
   double contact_time() const { return min_contact_time; }
 
+  // Calls f(K{}) with the kernel policy K of this system's shape and normal law.
+  template <class F>
+  void with_kernel(F&& f) {
+    const auto by_law = [&](auto shape_tag) {
+      using Shape = decltype(shape_tag);
+      switch (laws.normal_law) {
+        case NormalLaw::hertz: f(detail::Kernel<Shape, NormalLaw::hertz>{}); break;
+        case NormalLaw::walton_braun: f(detail::Kernel<Shape, NormalLaw::walton_braun>{}); break;
+        default: f(detail::Kernel<Shape, NormalLaw::linear>{}); break;
+      }
+    };
+    if (shape == ShapeKind::disk) by_law(detail::DiskShape{});
+    else by_law(detail::EllipseShape{});
+  }
+
   // system.cpp
   void check_time_step() const;
   void configure();
@@ -130,19 +172,38 @@ struct System::Impl {
   void index_partners();
 
   // force_kernels.hpp (inline: the loops of forces.cpp, activity.cpp and integrate.cpp inline them)
+  // spring_k, hist_k: the pair's records (or copies of them); hist_k is touched only by laws with
+  // a history (Kernel::has_history).
   template <class S>
-  void pair_kernel(std::size_t k, double dt, double* spring_k, bool write_records);
-  JANSSEN_MD_NOINLINE void ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k,
+  void pair_kernel(std::size_t k, double dt, double* spring_k, double* hist_k, bool write_records);
+  template <class S>
+  JANSSEN_MD_NOINLINE void ellipse_pair_past_rejection(std::size_t k, double dt, double* spring_k, double* hist_k,
                                                        bool write_records, double rx, double ry, double d2,
                                                        double l0, const PwMatrix& G0);
-  JANSSEN_MD_ALWAYS_INLINE void clear_pair(std::size_t k, double* spring_k);
+  template <class S>
+  JANSSEN_MD_ALWAYS_INLINE void clear_pair(std::size_t k, double* spring_k, double* hist_k);
+  template <class S>
   JANSSEN_MD_ALWAYS_INLINE void pair_force_from(std::size_t k, std::uint32_t i, std::uint32_t j,
-                                                const ContactGeometry& g, double dt, double* spring_k);
+                                                const ContactGeometry& g, double dt, double* spring_k,
+                                                double* hist_k);
   JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces(std::size_t q, double& fx_out, double& fy_out,
                                                    double& t_out) const;
   template <class S>
-  void particle_forces(std::size_t q, double dt, double* wall_spring_q, double& fx_out, double& fy_out,
-                       double& t_out);
+  void particle_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q, double& fx_out,
+                       double& fy_out, double& t_out);
+  // The normal laws of kernel S between particles and against walls.
+  template <class S>
+  const auto& pair_normal() const {
+    if constexpr (S::law == NormalLaw::linear) return laws.linear;
+    else if constexpr (S::law == NormalLaw::hertz) return laws.hertz_pair;
+    else return laws.walton_braun;
+  }
+  template <class S>
+  const auto& wall_normal() const {
+    if constexpr (S::law == NormalLaw::linear) return laws.linear;
+    else if constexpr (S::law == NormalLaw::hertz) return laws.hertz_wall;
+    else return laws.walton_braun;
+  }
   void stored_force(std::size_t q, double& fx_out, double& fy_out, double& t_out) const;
 
   // forces.cpp

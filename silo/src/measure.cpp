@@ -68,18 +68,9 @@ void for_each_branch(const PileSnapshot& s, F&& f) {
 }
 
 double top_surface(const PileSnapshot& s) {
-  const double width = s.x_right - s.x_left;
-  const std::size_t columns = std::max<std::size_t>(1, std::size_t(std::floor(width / (2.0 * s.particle_extent))));
-  const double cw = width / double(columns);
-  std::vector<double> highest(columns, s.floor_y);
-  for (std::size_t k = 0; k < s.centre.size(); ++k) {
-    const double u = (s.centre[k].x() - s.x_left) / cw;
-    const std::size_t col = std::size_t(std::clamp(u, 0.0, double(columns) - 0.5));
-    highest[col] = std::max(highest[col], s.top[k]);
-  }
-  double sum = 0;
-  for (double h : highest) sum += h;
-  return sum / double(columns);
+  std::vector<double> x(s.centre.size());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = s.centre[k].x();
+  return top_surface_height(x, s.top, s.x_left, s.x_right, s.particle_extent, s.floor_y);
 }
 
 // The wall contacts (by height, descending), the wall and floor loads and the static balance.
@@ -273,6 +264,22 @@ DimensionlessProfiles dimensionless(const Measurement& m) {
   d.sections.reserve(m.sections.size());
   for (const auto& s : m.sections) d.sections.push_back({s.depth, s.sigma_v / stress_scale});
   return d;
+}
+
+double top_surface_height(const std::vector<double>& x, const std::vector<double>& top, double x_left, double x_right,
+                          double extent, double floor_y) {
+  const double width = x_right - x_left;
+  const std::size_t columns = std::max<std::size_t>(1, std::size_t(std::floor(width / (2.0 * extent))));
+  const double cw = width / double(columns);
+  std::vector<double> highest(columns, floor_y);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double u = (x[k] - x_left) / cw;
+    const std::size_t col = std::size_t(std::clamp(u, 0.0, double(columns) - 0.5));
+    highest[col] = std::max(highest[col], top[k]);
+  }
+  double sum = 0;
+  for (double h : highest) sum += h;
+  return sum / double(columns);
 }
 
 }  // namespace janssen::silo

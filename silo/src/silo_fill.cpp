@@ -10,6 +10,7 @@
 
 #include "janssen/md/particles.hpp"
 #include "janssen/md/walls.hpp"
+#include "janssen/silo/measure.hpp"
 
 #include "check.hpp"
 
@@ -31,6 +32,7 @@ void SiloFillOptions::validate() const {
   require(std::isfinite(aspect) && aspect >= 1, "aspect", aspect, "a finite value >= 1");
   require(pos(ab_product), "ab_product", ab_product, "a finite value > 0 [m^2]");
   require(particles >= 1, "particles", double(particles), "at least 1");
+  require(nonneg(target_height), "target_height", target_height, "a finite value >= 0 (units of R; 0: off)");
   require(std::isfinite(release_gap) && release_gap > 1, "release_gap", release_gap, "a finite value > 1");
   require(nonneg(release_jitter), "release_jitter", release_jitter, "a finite value >= 0");
   require(release_mode == ReleaseMode::point || release_mode == ReleaseMode::rain, "release_mode",
@@ -162,6 +164,14 @@ struct SiloFill::Impl {
     return t;
   }
 
+  // Top surface H of measure.hpp (columns of width 2a across the silo) [m].
+  double surface() const {
+    const md::Particles& p = sys.particles();
+    std::vector<double> tops(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) tops[i] = p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]);
+    return top_surface_height(p.x, tops, -opt.half_width, opt.half_width, a, 0.0);
+  }
+
   // The sleep rule of SiloFillOptions::sleep (state only, no history).
   void put_to_sleep() {
     const md::Particles& p = sys.particles();
@@ -237,8 +247,15 @@ struct SiloFill::Impl {
       const bool timeout = !fire && since >= opt.max_drop_interval;
       if (fire || timeout) {
         if (timeout) ++prog.timeouts;
-        if (prog.dropped < opt.particles) drop();
-        else start_relaxation();
+        const double h = opt.target_height > 0 ? surface() : 0.0;
+        const bool high = opt.target_height > 0 && h >= opt.target_height * opt.half_width;
+        if (!high && prog.dropped < opt.particles) {
+          drop();
+        } else {
+          prog.drip_stop = high ? DripStop::target_height : DripStop::count;
+          prog.stop_surface_height = opt.target_height > 0 ? h : surface();
+          start_relaxation();
+        }
       }
       if (opt.sleep && prog.phase == FillPhase::dropping) put_to_sleep();
       else prog.sleeping = sys.sleeping_count();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -51,11 +52,29 @@ constexpr std::pair<ReleaseMode, const char*> release_names[] = {{ReleaseMode::p
                                                                {ReleaseMode::rain, "rain"}};
 constexpr std::pair<md::ShapeKind, const char*> shape_names[] = {{md::ShapeKind::disk, "disk"},
                                                                  {md::ShapeKind::ellipse, "ellipse"}};
+constexpr std::pair<DripStop, const char*> drip_stop_names[] = {
+    {DripStop::not_yet, "not_yet"}, {DripStop::count, "count"}, {DripStop::target_height, "target_height"}};
+constexpr std::pair<md::NormalLaw, const char*> normal_law_names[] = {{md::NormalLaw::linear, "linear"},
+                                                                     {md::NormalLaw::hertz, "hertz"},
+                                                                     {md::NormalLaw::walton_braun, "walton_braun"}};
+constexpr std::pair<md::Integrator, const char*> integrator_names[] = {
+    {md::Integrator::velocity_verlet, "velocity_verlet"},
+    {md::Integrator::symplectic_euler, "symplectic_euler"},
+    {md::Integrator::explicit_euler, "explicit_euler"}};
+constexpr std::pair<md::TangentialSlip, const char*> slip_names[] = {{md::TangentialSlip::reset_to_cap, "reset_to_cap"},
+                                                                    {md::TangentialSlip::no_reset, "no_reset"}};
+constexpr std::pair<md::EllipseForce, const char*> ellipse_force_names[] = {
+    {md::EllipseForce::contact_normal, "contact_normal"}, {md::EllipseForce::line_of_centres, "line_of_centres"}};
 template <class E>
 const auto& names_of() {
   if constexpr (std::is_same_v<E, DropTrigger>) return trigger_names;
   else if constexpr (std::is_same_v<E, FillPhase>) return phase_names;
   else if constexpr (std::is_same_v<E, ReleaseMode>) return release_names;
+  else if constexpr (std::is_same_v<E, DripStop>) return drip_stop_names;
+  else if constexpr (std::is_same_v<E, md::NormalLaw>) return normal_law_names;
+  else if constexpr (std::is_same_v<E, md::Integrator>) return integrator_names;
+  else if constexpr (std::is_same_v<E, md::TangentialSlip>) return slip_names;
+  else if constexpr (std::is_same_v<E, md::EllipseForce>) return ellipse_force_names;
   else return shape_names;
 }
 template <class E>
@@ -89,13 +108,15 @@ const Column particle_columns[] = {
     {"torque", &md::Particles::torque}};
 
 // Scalar attributes of a struct S, one table per struct driving both the writer and the reader.
-// Stored: doubles as F64, integers and flags as I64, strings as UTF-8, enums by name. An optional
-// key was added after format_version 1 was fixed: files without it keep the default.
+// Stored: doubles as F64, integers and flags as I64, strings as UTF-8, enums by name; an empty
+// std::optional<double> is not written. An optional key was added after format_version 1 was
+// fixed: files without it keep the default.
 template <class S>
 struct Attr {
   const char* name;
   std::variant<double S::*, std::uint64_t S::*, int S::*, bool S::*, std::string S::*, DropTrigger S::*,
-               FillPhase S::*, ReleaseMode S::*, md::ShapeKind S::*>
+               FillPhase S::*, ReleaseMode S::*, md::ShapeKind S::*, DripStop S::*, md::NormalLaw S::*,
+               md::Integrator S::*, md::TangentialSlip S::*, md::EllipseForce S::*, std::optional<double> S::*>
       member;
   bool optional = false;
 };
@@ -106,7 +127,9 @@ void write_attrs(h5::File& f, const std::string& object, const S& v, const std::
     std::visit(
         [&](auto m) {
           using M = std::decay_t<decltype(v.*m)>;
-          if constexpr (std::is_same_v<M, double> || std::is_same_v<M, std::string>) f.attr(object, a.name, v.*m);
+          if constexpr (std::is_same_v<M, std::optional<double>>) {
+            if (v.*m) f.attr(object, a.name, *(v.*m));
+          } else if constexpr (std::is_same_v<M, double> || std::is_same_v<M, std::string>) f.attr(object, a.name, v.*m);
           else if constexpr (std::is_enum_v<M>) f.attr(object, a.name, std::string(enum_name(v.*m)));
           else f.attr(object, a.name, std::int64_t(v.*m));
         },
@@ -120,7 +143,8 @@ void read_attrs(const h5::File& f, const std::string& object, S& v, const std::v
     std::visit(
         [&](auto m) {
           using M = std::decay_t<decltype(v.*m)>;
-          if constexpr (std::is_same_v<M, double>) v.*m = f.attr_double(object, a.name);
+          if constexpr (std::is_same_v<M, double> || std::is_same_v<M, std::optional<double>>)
+            v.*m = f.attr_double(object, a.name);
           else if constexpr (std::is_same_v<M, std::string>) v.*m = f.attr_string(object, a.name);
           else if constexpr (std::is_same_v<M, bool>) v.*m = f.attr_int(object, a.name) != 0;
           else if constexpr (std::is_enum_v<M>) v.*m = enum_from_name<M>(f, object, a.name);
@@ -170,7 +194,8 @@ const std::vector<Attr<SiloFillOptions>> fill_attrs = {
     {"sleep_ke", &SiloFillOptions::sleep_ke, true},
     {"sleep_force_ratio", &SiloFillOptions::sleep_force_ratio, true},
     {"release_mode", &SiloFillOptions::release_mode, true},
-    {"release_span", &SiloFillOptions::release_span, true}};
+    {"release_span", &SiloFillOptions::release_span, true},
+    {"target_height", &SiloFillOptions::target_height, true}};
 const std::vector<Attr<md::Material>> material_attrs = {
     {"normal_stiffness", &md::Material::normal_stiffness},
     {"normal_damping", &md::Material::normal_damping},
@@ -178,7 +203,25 @@ const std::vector<Attr<md::Material>> material_attrs = {
     {"friction", &md::Material::friction},
     {"wall_tangential_damping", &md::Material::wall_tangential_damping},
     {"mass", &md::Material::mass},
-    {"gravity", &md::Material::gravity}};
+    {"gravity", &md::Material::gravity},
+    {"wall_friction", &md::Material::wall_friction, true},  // absent: equal to friction
+    {"pair_tangential_damping", &md::Material::pair_tangential_damping, true},
+    {"hertz_stiffness", &md::Material::hertz_stiffness, true},
+    {"hertz_max_overlap", &md::Material::hertz_max_overlap, true},
+    {"restitution", &md::Material::restitution, true}};
+// Every engine attribute was added after format_version 1 (absent: the default).
+const std::vector<Attr<md::Options>> engine_attrs = {
+    {"normal_law", &md::Options::normal_law, true},
+    {"integrator", &md::Options::integrator, true},
+    {"tangential_slip", &md::Options::tangential_slip, true},
+    {"ellipse_force", &md::Options::ellipse_force, true},
+    {"clamp_attractive_normal_force", &md::Options::clamp_attractive_normal_force, true},
+    {"neighbour_skin", &md::Options::neighbour_skin, true},
+    {"max_time_step_fraction", &md::Options::max_time_step_fraction, true},
+    {"pw_max_iterations", &md::Options::pw_max_iterations, true},
+    {"pw_tolerance", &md::Options::pw_tolerance, true},
+    {"wake_speed", &md::Options::wake_speed, true},
+    {"wake_force_ratio", &md::Options::wake_force_ratio, true}};
 const std::vector<Attr<md::State>> state_attrs = {
     {"shape", &md::State::shape}, {"time", &md::State::time}, {"steps", &md::State::steps}};
 const std::vector<Attr<FillProgress>> progress_attrs = {
@@ -197,7 +240,9 @@ const std::vector<Attr<FillProgress>> progress_attrs = {
     {"quiet_checks", &FillProgress::quiet_checks},
     {"quenches", &FillProgress::quenches},
     {"sleeping", &FillProgress::sleeping, true},
-    {"slept", &FillProgress::slept, true}};
+    {"slept", &FillProgress::slept, true},
+    {"drip_stop", &FillProgress::drip_stop, true},
+    {"stop_surface_height", &FillProgress::stop_surface_height, true}};
 static_assert(std::is_same_v<std::size_t, std::uint64_t>, "Measurement::particles is stored as a uint64 member");
 const std::vector<Attr<Measurement>> measurement_attrs = {
     {"half_width", &Measurement::half_width},
@@ -284,6 +329,8 @@ const RecordField<md::ContactHistory, std::uint32_t> contact_indices[] = {{"i", 
                                                                       {"j", &md::ContactHistory::j}};
 const RecordField<md::ContactHistory, double> contact_doubles[] = {
     {"tangential_displacement", &md::ContactHistory::tangential_displacement}, {"lambda", &md::ContactHistory::lambda}};
+// Added after format_version 1 (absent: 0, the value under the linear and hertz laws).
+const RecordField<md::ContactHistory, double> contact_overlap_history = {"overlap_history", &md::ContactHistory::overlap_history};
 // Profiles: /sections, /love_weber (the doubles, then particles), /dimensionless/sections.
 const RecordField<Section, double> section_fields[] = {
     {"height", &Section::height}, {"depth", &Section::depth}, {"sigma_v", &Section::sigma_v}};
@@ -309,6 +356,8 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     write_attrs(f, "/parameters/fill", r.fill, fill_attrs);
     f.create_group("/parameters/material");
     write_attrs(f, "/parameters/material", r.material, material_attrs);
+    f.create_group("/parameters/engine");
+    write_attrs(f, "/parameters/engine", r.engine, engine_attrs);
 
     const md::State& s = r.state;
     f.create_group("/state/particles");
@@ -324,6 +373,7 @@ void write_filling(const std::string& path, const FillingRecord& r) {
     write_field(f, "/state/contacts/", s.contacts, contact_kind);
     for (const auto& c : contact_indices) write_field(f, "/state/contacts/", s.contacts, c);
     for (const auto& c : contact_doubles) write_field(f, "/state/contacts/", s.contacts, c);
+    write_field(f, "/state/contacts/", s.contacts, contact_overlap_history);
 
     f.create_group("/progress");
     write_attrs(f, "/progress", r.progress, progress_attrs);
@@ -334,6 +384,7 @@ void validate_filling(const FillingRecord& r, const std::string& path) {
   try {
     r.fill.validate();
     r.material.validate();
+    r.engine.validate();
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": /parameters: " + e.what());
   }
@@ -357,7 +408,7 @@ void validate_filling(const FillingRecord& r, const std::string& path) {
   if (!std::isfinite(r.state.time)) throw std::runtime_error(path + ": /state@time is not finite");
   for (std::size_t k = 0; k < r.state.contacts.size(); ++k) {
     const md::ContactHistory& c = r.state.contacts[k];
-    if (!std::isfinite(c.tangential_displacement) || !std::isfinite(c.lambda))
+    if (!std::isfinite(c.tangential_displacement) || !std::isfinite(c.lambda) || !std::isfinite(c.overlap_history))
       throw std::runtime_error(path + ": /state/contacts entry " + std::to_string(k) + " is not finite");
   }
 }
@@ -371,6 +422,7 @@ FillingRecord read_filling(const std::string& path) {
 
   read_attrs(f, "/parameters/fill", r.fill, fill_attrs);
   read_attrs(f, "/parameters/material", r.material, material_attrs);
+  if (f.exists("/parameters/engine")) read_attrs(f, "/parameters/engine", r.engine, engine_attrs);
 
   md::State& s = r.state;
   read_attrs(f, "/state", s, state_attrs);
@@ -395,6 +447,7 @@ FillingRecord read_filling(const std::string& path) {
   contacts(contact_kind);
   for (const auto& c : contact_indices) contacts(c);
   for (const auto& c : contact_doubles) contacts(c);
+  if (f.exists("/state/contacts/overlap_history")) contacts(contact_overlap_history);
   if (contacts.mismatch)
     throw std::runtime_error(path + ": /state/contacts datasets differ in length from count = " + std::to_string(nc));
   for (std::size_t k = 0; k < nc; ++k)

@@ -1,6 +1,6 @@
 # Tests of this area are added here.
 janssen_add_catch_test(test_md
-  SOURCES test_md_laws.cpp test_md_geometry.cpp test_md_dynamics.cpp
+  SOURCES test_md_laws.cpp test_md_geometry.cpp test_md_dynamics.cpp test_md_contact_laws.cpp
   LIBS janssen::md janssen_random123 OpenMP::OpenMP_CXX
   LABELS md)
 janssen_add_catch_test(test_md_sleep SOURCES test_md_sleep.cpp LIBS janssen::md janssen_random123 LABELS md)

@@ -11,11 +11,11 @@
 using namespace janssen::md;
 
 TEST_CASE("md laws: normal force is k eps + nu deps/dt, clamped at zero only when asked", "[md]") {
-  const NormalLaw law{1.8e5, 40.0, false};
+  const LinearNormalLaw law{1.8e5, 40.0, false};
   CHECK(law.force(1e-4, 0.0) == Approx(18.0).epsilon(1e-15));
   CHECK(law.force(1e-4, 0.1) == Approx(22.0).epsilon(1e-15));
   CHECK(law.force(1e-5, -0.1) == Approx(1.8 - 4.0).epsilon(1e-15));  // attractive while separating
-  const NormalLaw clamped{1.8e5, 40.0, true};
+  const LinearNormalLaw clamped{1.8e5, 40.0, true};
   CHECK(clamped.force(1e-5, -0.1) == 0.0);
 }
 

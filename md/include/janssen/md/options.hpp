@@ -23,6 +23,13 @@ enum class EllipseForce : std::uint8_t {
   line_of_centres    // literal: along the line joining the centres (no normal torque)
 };
 
+// Normal contact force law (contact_laws.hpp; docs/md.md, "Contact laws").
+enum class NormalLaw : std::uint8_t {
+  linear,       // default, the paper's: Fn = k eps + nu deps/dt
+  hertz,        // Fn = k_h eps^(3/2) + Tsuji damping (constant restitution), kt ~ eps^(1/2)
+  walton_braun  // hysteretic: loading k1 eps, unloading k2 (eps - eps0), restitution sqrt(k1/k2)
+};
+
 struct Options {
   double time_step = 1e-5;               // dt [s]
   Integrator integrator = Integrator::velocity_verlet;
@@ -36,6 +43,7 @@ struct Options {
   // Verlet limit of the stiffest damped contact mode (the bounds per shape: docs/md.md, "Integration").
   double max_time_step_fraction = 0.49;
   bool allow_unstable_time_step = false; // true: skip the check (e.g. the paper's dt = 1e-4 phase)
+  NormalLaw normal_law = NormalLaw::linear;
   TangentialSlip tangential_slip = TangentialSlip::reset_to_cap;
   EllipseForce ellipse_force = EllipseForce::contact_normal;
   // Normal force Fn = k eps + nu deps/dt may turn attractive while separating (the paper's law).

@@ -41,14 +41,18 @@ struct State {
 // Undamped contact time pi / omega of two congruent particles (semi-axes a >= b, mass m, inertia
 // I = m (a^2 + b^2)/4) in their normal mode, omega^2 = k (2/m + 2 (a - b)^2 / I) [s]: the lever arm
 // of the normal force about a centre is at most a - b, so ellipses rotate under it. Disks (a = b):
-// pi sqrt(m / 2k) (values for the paper's shapes: docs/md.md, "Integration").
-double pair_contact_time(const Material& material, double a, double b);
+// pi sqrt(m / 2k) (values for the paper's shapes: docs/md.md, "Integration"). k is the stiffness of
+// options.normal_law's bound (below); walton_braun: half a period at k1 plus half at k2.
+double pair_contact_time(const Material& material, double a, double b, const Options& options = Options{});
 // Velocity-Verlet stability limit of the stiffest contact mode of such particles [s]: the minimum of
 // 2/w (sqrt(1 + z^2) - z), z = g / 2w, over the pair normal mode (w^2 = k/m_eff, g = nu/m_eff), the
-// pair tangential mode (alpha k, undamped, lever <= a) and the same two against a wall (wall
-// tangential damper). The engine accepts dt up to Options::max_time_step_fraction times this
+// pair tangential mode (kt, pair tangential damper, lever <= a) and the same two against a wall
+// (wall tangential damper). k, nu and kt by options.normal_law: linear k, nu, alpha k; hertz the
+// tangent stiffness (3/2) k_h eps_max^(1/2), the Tsuji damping eta eps_max^(1/4) and alpha times
+// that stiffness at eps_max = Material::hertz_max_overlap; walton_braun the unloading k2, no
+// damping, alpha k1. The engine accepts dt up to Options::max_time_step_fraction times this
 // (values for the paper's shapes: docs/md.md, "Integration").
-double pair_stable_time_step(const Material& material, double a, double b);
+double pair_stable_time_step(const Material& material, double a, double b, const Options& options = Options{});
 
 class System {
  public:

@@ -126,6 +126,10 @@ Measurement measure(const PileSnapshot& snapshot, const MeasureOptions& options 
 
 // sigma_v(y) of the cut definition above, at one height.
 double cut_vertical_stress(const PileSnapshot& snapshot, double y);
+// The top surface height H of the conventions above from plain arrays: centre abscissae x[k] and
+// highest points top[k] [m]; columns of width >= 2 extent across [x_left, x_right].
+double top_surface_height(const std::vector<double>& x, const std::vector<double>& top, double x_left,
+                          double x_right, double extent, double floor_y);
 
 // The dimensionless form of the estimation (docs/theory.md): x = depth / R, forces / (R^2 gamma),
 // S = sigma_v / (R gamma).

@@ -38,7 +38,11 @@ struct SiloFillOptions {
   double half_width = 0.2;         // R [m] (paper Table 1: 2R = 40 cm for e = 1)
   double aspect = 1.0;             // e = a/b >= 1
   double ab_product = 1e-4;        // a b [m^2] (paper: 1 cm^2)
-  std::uint64_t particles = 2601;  // N to drop (>= 1)
+  std::uint64_t particles = 2601;  // N to drop (>= 1); with target_height an upper bound
+  // Fill to a height: when > 0, the drip stops once the top surface H (measure.hpp: the mean over
+  // columns of width 2a of the highest particle point) reaches target_height R, checked whenever the
+  // trigger would release the next particle.
+  double target_height = 0.0;      // H/R, >= 0 (0: off)
   std::uint64_t seed = 1;          // Philox key
 
   // Release: centre at x = 0 (plus a uniform jitter in [-release_jitter, release_jitter] a), height
@@ -104,6 +108,13 @@ struct SiloFillOptions {
 
 enum class FillPhase : std::uint8_t { dropping = 0, relaxing = 1, done = 2 };
 
+// Why the drip stopped.
+enum class DripStop : std::uint8_t {
+  not_yet = 0,       // still dropping
+  count = 1,         // SiloFillOptions::particles released
+  target_height = 2  // the top surface reached SiloFillOptions::target_height R
+};
+
 // What the fill loop reports (to the progress callback) and keeps in checkpoints.
 struct FillProgress {
   FillPhase phase = FillPhase::dropping;
@@ -122,6 +133,8 @@ struct FillProgress {
   std::uint64_t sleeping = 0;       // particles asleep after the last check (0 once relaxing)
   std::uint64_t slept = 0;          // particles put to sleep so far (a particle may sleep many times)
   bool relaxed = false;             // relaxation reached its thresholds
+  DripStop drip_stop = DripStop::not_yet;
+  double stop_surface_height = 0;   // top surface H when the drip stopped [m]
 };
 
 // The fill loop. It steps the engine in chunks of check_interval, evaluates the trigger after each

@@ -34,6 +34,7 @@ struct FillingRecord {
   FillProgress progress;
   SiloFillOptions fill;          // as used (also recoverable from scene_text by the CLI)
   md::Material material;
+  md::Options engine;            // the engine's readings (normal law, integrator, ...; time step and threads: the fill's)
   std::string scene_text;
   Provenance provenance;
 };
