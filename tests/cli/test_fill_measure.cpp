@@ -153,3 +153,32 @@ TEST_CASE("fill/measure: an unknown scene is an error listing the built-in scene
                     Catch::Contains("nonesuch") && Catch::Contains("paper-e2.25"));
   CHECK(!fs::exists(dir / "f.h5"));
 }
+
+TEST_CASE("fill/measure: --set particles.target_height=4 stops the tiny drip when the top surface reaches 4 R",
+          "[md][slow]") {
+  // The drip stops at the first release after the top surface H (measure.hpp) reaches 4 R; the
+  // relaxed pile's H is then within one particle size d = 2 sqrt(ab) of 4 R, below the bound of
+  // particles.count = 40 particles, and the file says why the drip stopped.
+  const fs::path dir = scratch("target_height");
+  const std::string filling = (dir / "filling.h5").string(), profiles = (dir / "profiles.h5").string();
+  run("fill --scene tiny --out " + filling + " --set particles.target_height=4");
+  const janssen::silo::FillingRecord rec = janssen::silo::read_filling(filling);
+  CHECK(rec.fill.target_height == 4.0);
+  CHECK(rec.progress.drip_stop == janssen::silo::DripStop::target_height);
+  CHECK(rec.progress.dropped < rec.fill.particles);
+  const double R = rec.fill.half_width, d = 2 * std::sqrt(rec.fill.ab_product);
+  CHECK(rec.progress.stop_surface_height >= 4 * R);
+  run("measure " + filling + " --out " + profiles);
+  const double H = janssen::silo::read_profiles(profiles).measurement.top_height;
+  INFO("H = " << H / R << " R after " << rec.progress.dropped << " particles");
+  CHECK(std::fabs(H - 4 * R) < d);
+}
+
+TEST_CASE("fill/measure: an unknown engine.normal_law is refused naming it and listing the laws", "[md]") {
+  const fs::path dir = scratch("bad_law");
+  const std::string filling = (dir / "filling.h5").string();
+  CHECK_THROWS_WITH(run("fill --scene tiny --out " + filling + " --set engine.normal_law=hooke"),
+                    Catch::Contains("engine.normal_law = \"hooke\"") && Catch::Contains("\"hertz\"") &&
+                        Catch::Contains("\"linear\"") && Catch::Contains("\"walton_braun\""));
+  CHECK(!fs::exists(filling));
+}

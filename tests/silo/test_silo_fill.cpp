@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "janssen/md/contact_laws.hpp"
 #include "janssen/silo/measure.hpp"
 #include "janssen/silo/silo_fill.hpp"
 #include "janssen/silo/state_io.hpp"
@@ -51,7 +52,8 @@ bool same_state(const State& a, const State& b) {
     const auto &p = a.contacts[k], &q = b.contacts[k];
     if (p.kind != q.kind || p.i != q.i || p.j != q.j ||
         std::memcmp(&p.tangential_displacement, &q.tangential_displacement, sizeof(double)) != 0 ||
-        std::memcmp(&p.lambda, &q.lambda, sizeof(double)) != 0)
+        std::memcmp(&p.lambda, &q.lambda, sizeof(double)) != 0 ||
+        std::memcmp(&p.overlap_history, &q.overlap_history, sizeof(double)) != 0)
       return false;
   }
   return true;
@@ -134,19 +136,30 @@ TEST_CASE("silo fill: a relaxed small filling (48 ellipses) is in static equilib
     }
 }
 
-TEST_CASE("silo fill: an interrupted and resumed filling ends bit-identical to an uninterrupted one", "[md][slow]") {
+TEST_CASE("silo fill: an interrupted and resumed filling ends bit-identical to an uninterrupted one, for each "
+          "normal law",
+          "[md][slow]") {
   const fs::path dir = fs::path(JANSSEN_BINARY_DIR) / "tests" / "scratch_silo_fill";
   fs::create_directories(dir);
   SiloFillOptions o = small_fill();
   o.particles = 20;
+  for (const NormalLaw law : {NormalLaw::linear, NormalLaw::hertz, NormalLaw::walton_braun}) {
+  INFO("law " << normal_law_name(law));
+  Options engine;
+  engine.normal_law = law;
   const State reference = [&] {
-    SiloFill f(o, Material{}, Options{});
+    SiloFill f(o, Material{}, engine);
     f.run();
     return f.state();
   }();
+  if (law != NormalLaw::linear) {  // the records the resume must carry
+    bool any = false;
+    for (const ContactHistory& c : reference.contacts) any = any || c.overlap_history > 0;
+    CHECK(any);
+  }
   // Interrupt twice: once while dropping, once while relaxing; each time through a file.
   for (const std::uint64_t stop_at : {std::uint64_t(150), std::uint64_t(0)}) {
-    SiloFill first(o, Material{}, Options{});
+    SiloFill first(o, Material{}, engine);
     std::uint64_t checks = 0;
     const bool done = first.run([&](const FillProgress& p) {
       ++checks;
@@ -160,10 +173,31 @@ TEST_CASE("silo fill: an interrupted and resumed filling ends bit-identical to a
     const fs::path path = dir / "checkpoint.h5";
     write_filling(path.string(), rec);
     const FillingRecord back = read_filling(path.string());
-    SiloFill resumed(back.fill, back.material, Options{}, back.state, back.progress);
+    SiloFill resumed(back.fill, back.material, engine, back.state, back.progress);
     REQUIRE(resumed.run());
     CHECK(same_state(resumed.state(), reference));
   }
+  }
+}
+
+TEST_CASE("silo fill: with target_height the drip stops when the top surface reaches it", "[md][slow]") {
+  SiloFillOptions o = small_fill();
+  o.target_height = 2.0;  // 8 cm in this 8 cm silo; 48 particles would reach about 11 cm
+  SiloFill f(o, Material{}, Options{});
+  REQUIRE(f.run());
+  const FillProgress& p = f.progress();
+  CHECK(p.drip_stop == DripStop::target_height);
+  CHECK(p.dropped < o.particles);
+  CHECK(p.stop_surface_height >= 2.0 * o.half_width);
+  // Without a target the drip stops at the count.
+  SiloFillOptions n = small_fill();
+  n.particles = 5;
+  SiloFill g(n, Material{}, Options{});
+  REQUIRE(g.run());
+  CHECK(g.progress().drip_stop == DripStop::count);
+  CHECK(g.progress().dropped == 5);
+  n.target_height = -1;
+  CHECK_THROWS_WITH(n.validate(), Catch::Contains("target_height") && Catch::Contains("-1"));
 }
 
 TEST_CASE("silo fill: the release sequence depends only on the seed", "[md]") {
