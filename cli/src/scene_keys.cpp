@@ -52,6 +52,23 @@ Key number(const char* table, const char* name, Field field, double lo, double h
   return k;
 }
 
+// A std::optional<double> field: set only when the key is given; written as TOML as the value it
+// stands for when empty (`fallback`).
+template <class Field>
+Key optional_number(const char* table, const char* name, Field field, double lo, double hi, bool lo_open,
+                    const char* constraint, std::function<double(const Scene&)> fallback) {
+  Key k{table, name, Kind::number, constraint, {}, {}, {}};
+  k.read = [=](TableReader& t, Scene& s) {
+    const double v = t.number(name, std::numeric_limits<double>::quiet_NaN(), lo, hi, lo_open, constraint);
+    if (!std::isnan(v)) field(s) = v;  // NaN: the key is absent (a given value is checked finite)
+  };
+  k.toml = [=](const Scene& s) {
+    const std::optional<double>& f = field(const_cast<Scene&>(s));
+    return toml_float(f ? *f : fallback(s));
+  };
+  return k;
+}
+
 template <class Field>
 Key integer(const char* table, const char* name, Field field, std::int64_t lo, std::int64_t hi) {
   Key k{table, name, Kind::integer,
@@ -132,6 +149,8 @@ std::vector<Key> fill_table() {
       number("particles", "aspect", JANSSEN_SCENE_FIELD(fill.aspect), 1, 100, false, "e = a/b in [1, 100]"),
       number("particles", "ab", JANSSEN_SCENE_FIELD(fill.ab_product), 0, inf, true, "a b > 0 [m^2]"),
       integer("particles", "count", JANSSEN_SCENE_FIELD(fill.particles), 1, 10000000),
+      number("particles", "target_height", JANSSEN_SCENE_FIELD(fill.target_height), 0, inf, false,
+             "a height >= 0 (units of R; 0: off)"),
       number("release", "gap", JANSSEN_SCENE_FIELD(fill.release_gap), 1, inf, true, "a gap > 1 (units of a)"),
       number("release", "jitter", JANSSEN_SCENE_FIELD(fill.release_jitter), 0, inf, false, "a value >= 0 (units of a)"),
       number("release", "speed", JANSSEN_SCENE_FIELD(fill.release_speed), 0, inf, false, "a value >= 0 [m/s]"),
@@ -182,8 +201,18 @@ std::vector<Key> material_table() {
       number("material", "tangential_ratio", JANSSEN_SCENE_FIELD(material.tangential_ratio), 0, inf, false,
              "alpha >= 0"),
       number("material", "friction", JANSSEN_SCENE_FIELD(material.friction), 0, inf, false, "mu >= 0"),
+      optional_number("material", "wall_friction", JANSSEN_SCENE_FIELD(material.wall_friction), 0, inf, false,
+                      "mu_w >= 0 (default: material.friction)",
+                      [](const Scene& s) { return s.material.friction; }),
       number("material", "wall_tangential_damping", JANSSEN_SCENE_FIELD(material.wall_tangential_damping), 0, inf,
              false, "a value >= 0 [kg/s]"),
+      number("material", "pair_tangential_damping", JANSSEN_SCENE_FIELD(material.pair_tangential_damping), 0, inf,
+             false, "a value >= 0 [kg/s]"),
+      number("material", "hertz_stiffness", JANSSEN_SCENE_FIELD(material.hertz_stiffness), 0, inf, true,
+             "k_h > 0 [N/m^1.5]"),
+      number("material", "hertz_max_overlap", JANSSEN_SCENE_FIELD(material.hertz_max_overlap), 0, inf, true,
+             "an overlap > 0 [m]"),
+      number("material", "restitution", JANSSEN_SCENE_FIELD(material.restitution), 0, 1, true, "e in (0, 1]"),
       number("material", "mass", JANSSEN_SCENE_FIELD(material.mass), 0, inf, true, "m > 0 [kg]"),
       number("material", "gravity", JANSSEN_SCENE_FIELD(material.gravity), 0, inf, true, "g > 0 [m/s^2]"),
   };
@@ -199,6 +228,10 @@ std::vector<Key> engine_table() {
                              {{"velocity_verlet", md::Integrator::velocity_verlet},
                               {"symplectic_euler", md::Integrator::symplectic_euler},
                               {"explicit_euler", md::Integrator::explicit_euler}}),
+      choice<md::NormalLaw>("engine", "normal_law", JANSSEN_SCENE_FIELD(engine.normal_law),
+                            {{"linear", md::NormalLaw::linear},
+                             {"hertz", md::NormalLaw::hertz},
+                             {"walton_braun", md::NormalLaw::walton_braun}}),
       choice<md::TangentialSlip>(
           "engine", "tangential_slip", JANSSEN_SCENE_FIELD(engine.tangential_slip),
           {{"reset_to_cap", md::TangentialSlip::reset_to_cap}, {"no_reset", md::TangentialSlip::no_reset}}),

@@ -143,7 +143,7 @@ struct System::Impl {
   std::vector<std::uint32_t> awake_partners;
   std::vector<std::uint64_t> awake_bits, active_bits, border_bits;
   std::vector<std::uint32_t> activity_changes, touched_pairs, touched_particles;
-  std::vector<double> wall_scratch;
+  std::vector<double> wall_scratch, wall_hist_scratch;
 
   // Shortest pair contact time and Verlet limit over the particles added so far (disk values while empty).
   double min_contact_time = 0, min_stable_step = 0;
