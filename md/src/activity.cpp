@@ -103,13 +103,15 @@ void System::Impl::settle_touched() {
     if (active_k) {
       pair_frozen[k] = 0;
     } else if (!pair_frozen[k]) {
-      double xi = spring[k];
-      pair_kernel<S>(k, 0.0, &xi, false);
+      double xi = spring[k], h = hist[k];
+      pair_kernel<S>(k, 0.0, &xi, &h, false);
       pair_frozen[k] = 1;
     }
   }
   std::vector<double>& ws = wall_scratch;
+  std::vector<double>& wh = wall_hist_scratch;
   ws.resize(nw);
+  wh.resize(nw);
   for (const std::uint32_t q : touched_particles) {
     if (!asleep[q]) {
       walls_frozen[q] = 0;
@@ -118,8 +120,9 @@ void System::Impl::settle_touched() {
     }
     if (!walls_frozen[q] && nw > 0) {
       std::copy(wall_spring.begin() + q * nw, wall_spring.begin() + (q + 1) * nw, ws.begin());
+      std::copy(wall_hist.begin() + q * nw, wall_hist.begin() + (q + 1) * nw, wh.begin());
       double fx, fy, t;
-      particle_forces<S>(q, 0.0, ws.data(), fx, fy, t);
+      particle_forces<S>(q, 0.0, ws.data(), wh.data(), fx, fy, t);
     }
     walls_frozen[q] = 1;
     set_bit(border_bits, q, awake_partners[q] > 0);
@@ -189,12 +192,12 @@ void System::Impl::apply_wakes() {
   }
 }
 
-template void System::Impl::refresh_activity<detail::DiskShape>();
-template void System::Impl::refresh_activity<detail::EllipseShape>();
-template void System::Impl::update_activity<detail::DiskShape>();
-template void System::Impl::update_activity<detail::EllipseShape>();
-template void System::Impl::apply_wakes<detail::DiskShape>();
-template void System::Impl::apply_wakes<detail::EllipseShape>();
+#define JANSSEN_MD_INSTANTIATE(K)                       \
+  template void System::Impl::refresh_activity<K>(); \
+  template void System::Impl::update_activity<K>();  \
+  template void System::Impl::apply_wakes<K>();
+JANSSEN_MD_FOR_EACH_KERNEL(JANSSEN_MD_INSTANTIATE)
+#undef JANSSEN_MD_INSTANTIATE
 
 void System::set_sleeping(std::size_t i, bool asleep) {
   Impl& m = *impl_;
