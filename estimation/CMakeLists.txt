@@ -11,6 +11,7 @@ add_library(janssen_estimation
   src/synthetic.cpp
   src/predictions.cpp
   src/fit_verdict.cpp
+  src/bootstrap_intervals.cpp
   src/procedure.cpp
   src/ensemble.cpp
   src/comparison.cpp

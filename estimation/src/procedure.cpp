@@ -6,10 +6,12 @@
 #include <cstdarg>
 #include <cstdio>
 #include <functional>
+#include <limits>
 
 #include <boost/math/distributions/students_t.hpp>
 
 #include "janssen/check.hpp"
+#include "janssen/estimation/bootstrap_intervals.hpp"
 #include "janssen/estimation/friction.hpp"
 #include "janssen/estimation/moving_average.hpp"
 #include "janssen/moments.hpp"
@@ -30,6 +32,17 @@ void Options::validate() const {
   if (x_min >= 0 && x_max >= 0 && !(x_max > x_min)) check::fail(fn, "x_max", x_max, "a depth > x_min");
   check::nonnegative(fn, "grain_scale", grain_scale);
   verdict.validate();
+  intervals.validate();
+}
+
+void IntervalOptions::validate() const {
+  const char* fn = "janssen::estimation::IntervalOptions::validate";
+  if (bootstrap_samples < 19) check::fail(fn, "bootstrap_samples", bootstrap_samples, "an integer >= 19");
+  check::positive(fn, "cell", cell);
+}
+
+const char* to_string(IntervalMethod m) {
+  return m == IntervalMethod::bootstrap_t ? "bootstrap_t" : "jackknife";
 }
 
 const char* to_string(Termination t) {
@@ -136,41 +149,26 @@ std::string runaway_reason(const JanssenFit& fit, const CrossSections& sections)
 
 Estimate scaled(const Estimate& e, double c) { return {e.value * c, e.se * c, e.lower * c, e.upper * c}; }
 
-// Steps 3-5 once plateau and fit exist: mu_m, the joint covariance, alpha and the derived
-// quantities with log-scale t_{B-1} intervals, the predictions.
-void parameters(Summary& s, const CrossSections& sections, const Options& options) {
-  const double kK = s.kappa_K.value, IK = s.I_K.value, muI = s.mu_I.value;
-  const double t = boost::math::quantile(boost::math::students_t(s.plateau.blocks - 1), 0.975);
-  {
-    // I = I_K mu_I^2 from the plateau's jackknife alone (it needs no alpha).
-    const double v = s.plateau.cov[1][1] / (IK * IK) + 4 * s.plateau.cov[2][2] / (muI * muI) +
-                     4 * s.plateau.cov[1][2] / (IK * muI);
-    s.intensity = log_interval(IK * muI * muI, IK * muI * muI * std::sqrt(std::max(v, 0.0)), t);
-    s.have_intensity = true;
-  }
-  s.runaway_reason = runaway_reason(s.fit, sections);
-  if (!s.runaway_reason.empty()) {
-    s.runaway = true;
-    s.verdict.verdict = "runaway";
-    s.verdict.reason = s.runaway_reason;
-    throw EstimationError("runaway_fit", "runaway: " + s.runaway_reason + "; mu_m, kappa, lambda are undefined");
-  }
-  double mu_m = solve_mu_m(s.fit.alpha, kK, IK, muI);
-  const std::function<double(double)> weight = fit_weight(options, NoiseParameters::from_paper(kK, IK, mu_m, muI));
-  if (weight) {
-    s.fit = fit_janssen(sections, options.fit, weight);
-    mu_m = solve_mu_m(s.fit.alpha, kK, IK, muI);
-  }
-  s.alpha_se_model = janssen_fit_model_se(s.fit, sections, NoiseParameters::from_paper(kK, IK, mu_m, muI), weight);
-  const Plateau& pl = s.plateau;
+// The joint estimate from the plateau and a first (uniform-weight) fit: the weighted refit, mu_m,
+// the joint jackknife covariance of log theta and the log-scale se of the eight quantities
+// (order of bootstrap_intervals.hpp: kappa_K, I_K, mu_m, mu_I, alpha, kappa, intensity, lambda).
+struct Joint {
+  JanssenFit fit;
+  std::function<double(double)> weight;
+  double cov_log[4][4] = {};
+  std::array<double, kQuantities> value{}, se_log{};
+};
+
+Joint joint_estimate(const Plateau& pl, const JanssenFit& fit0, const CrossSections& sections, const Options& options) {
+  const double kK = pl.kappa_K.value, IK = pl.I_K.value, muI = pl.mu_I.value;
+  Joint J;
+  J.fit = fit0;
+  J.weight = fit_weight(options, NoiseParameters::from_paper(kK, IK, solve_mu_m(fit0.alpha, kK, IK, muI), muI));
+  if (J.weight) J.fit = fit_janssen(sections, options.fit, J.weight);
   const std::vector<double> alpha_reps = janssen_fit_block_refits(
-      sections, s.fit, options.fit, weight, [&pl](double x) { return jackknife_block(pl, x); }, pl.blocks);
-  double cov_log[4][4];
-  joint_covariance(pl, alpha_reps, cov_log);
-  const double theta[4] = {kK, IK, muI, s.fit.alpha};
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) s.covariance[i][j] = theta[i] * theta[j] * cov_log[i][j];
-  s.alpha = log_interval(s.fit.alpha, s.fit.alpha * std::sqrt(cov_log[3][3]), t);
+      sections, J.fit, options.fit, J.weight, [&pl](double x) { return jackknife_block(pl, x); }, pl.blocks);
+  joint_covariance(pl, alpha_reps, J.cov_log);
+  const double theta[4] = {kK, IK, muI, J.fit.alpha};
   // Derived f(theta): delta method on the log scale, d log f / d log theta_i by central differences.
   const auto f0 = derived(theta);
   double grad[4][4];  // grad[q][i] = d log f_q / d log theta_i
@@ -184,12 +182,108 @@ void parameters(Summary& s, const CrossSections& sections, const Options& option
     const auto fp = derived(tp), fm = derived(tm);
     for (int q = 0; q < 4; ++q) grad[q][i] = (std::log(fp[q]) - std::log(fm[q])) / (2 * step);
   }
-  Estimate* out[4] = {&s.mu_m, &s.kappa, &s.intensity, &s.lambda};
+  double se_f[4];
   for (int q = 0; q < 4; ++q) {
     double v = 0;
     for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) v += grad[q][i] * cov_log[i][j] * grad[q][j];
-    *out[q] = log_interval(f0[q], f0[q] * std::sqrt(std::max(v, 0.0)), t);
+      for (int j = 0; j < 4; ++j) v += grad[q][i] * J.cov_log[i][j] * grad[q][j];
+    se_f[q] = std::sqrt(std::max(v, 0.0));
+  }
+  J.value = {kK, IK, f0[0], muI, J.fit.alpha, f0[1], f0[2], f0[3]};
+  J.se_log = {std::sqrt(J.cov_log[0][0]), std::sqrt(J.cov_log[1][1]), se_f[0], std::sqrt(J.cov_log[2][2]),
+              std::sqrt(J.cov_log[3][3]), se_f[1], se_f[2], se_f[3]};
+  return J;
+}
+
+// log se of I = I_K mu_I^2 from the plateau's jackknife alone (it needs no alpha).
+double intensity_se_log(const Plateau& pl) {
+  const double IK = pl.I_K.value, muI = pl.mu_I.value;
+  const double v = pl.cov[1][1] / (IK * IK) + 4 * pl.cov[2][2] / (muI * muI) + 4 * pl.cov[1][2] / (IK * muI);
+  return std::sqrt(std::max(v, 0.0));
+}
+
+// One bootstrap replicate: the same estimate (resolved options, mu_I method fixed) on a drawn silo.
+BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& options) {
+  BootstrapReplicate r;
+  Plateau pl;
+  try {
+    pl = plateau_estimate(silo.wall, silo.sections, options.scan);
+  } catch (const std::exception&) {
+    return r;  // every quantity left out
+  }
+  const int wall_q[4] = {0, 1, 3, 6};
+  const double wall_v[4] = {pl.kappa_K.value, pl.I_K.value, pl.mu_I.value,
+                            pl.I_K.value * pl.mu_I.value * pl.mu_I.value};
+  const double wall_se[4] = {pl.kappa_K.se / pl.kappa_K.value, pl.I_K.se / pl.I_K.value, pl.mu_I.se / pl.mu_I.value,
+                             intensity_se_log(pl)};
+  for (int i = 0; i < 4; ++i) {
+    r.ok[wall_q[i]] = true;
+    r.log_value[wall_q[i]] = std::log(wall_v[i]);
+    r.se_log[wall_q[i]] = wall_se[i];
+  }
+  try {
+    const JanssenFit fit = fit_janssen(silo.sections, options.fit);
+    if (!runaway_reason(fit, silo.sections).empty()) {
+      // alpha unbounded: log alpha* = +inf; mu_m, kappa, lambda fall with alpha (friction.hpp).
+      const double inf = std::numeric_limits<double>::infinity();
+      for (int q : {2, 4, 5, 7}) {
+        r.ok[q] = true;
+        r.log_value[q] = q == 4 ? inf : -inf;
+        r.se_log[q] = 1;
+      }
+      return r;
+    }
+    const Joint J = joint_estimate(pl, fit, silo.sections, options);
+    for (int q = 0; q < kQuantities; ++q) {
+      r.ok[q] = true;
+      r.log_value[q] = std::log(J.value[q]);
+      r.se_log[q] = J.se_log[q];
+    }
+  } catch (const std::exception&) {
+    // fit or mu_m failed: alpha and the derived quantities left out
+  }
+  return r;
+}
+
+// Steps 3-5 once plateau and fit exist: mu_m, the joint covariance, alpha and the derived
+// quantities with their intervals (options.intervals), the predictions.
+void parameters(Summary& s, const CrossSections& sections, const Options& options) {
+  const double kK = s.kappa_K.value, IK = s.I_K.value, muI = s.mu_I.value;
+  const double t = boost::math::quantile(boost::math::students_t(s.plateau.blocks - 1), 0.975);
+  s.intensity = log_interval(IK * muI * muI, IK * muI * muI * intensity_se_log(s.plateau), t);
+  s.have_intensity = true;
+  s.runaway_reason = runaway_reason(s.fit, sections);
+  if (!s.runaway_reason.empty()) {
+    s.runaway = true;
+    s.verdict.verdict = "runaway";
+    s.verdict.reason = s.runaway_reason;
+    throw EstimationError("runaway_fit", "runaway: " + s.runaway_reason + "; mu_m, kappa, lambda are undefined");
+  }
+  const Joint J = joint_estimate(s.plateau, s.fit, sections, options);
+  s.fit = J.fit;
+  const std::function<double(double)>& weight = J.weight;
+  const double mu_m = J.value[2];
+  s.alpha_se_model = janssen_fit_model_se(s.fit, sections, NoiseParameters::from_paper(kK, IK, mu_m, muI), weight);
+  const double theta[4] = {kK, IK, muI, s.fit.alpha};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) s.covariance[i][j] = theta[i] * theta[j] * J.cov_log[i][j];
+  Estimate* out[kQuantities] = {&s.kappa_K, &s.I_K, &s.mu_m, &s.mu_I, &s.alpha, &s.kappa, &s.intensity, &s.lambda};
+  for (int q : {2, 4, 5, 6, 7}) *out[q] = log_interval(J.value[q], J.value[q] * J.se_log[q], t);  // wall group: the plateau's
+  s.interval_method = IntervalMethod::jackknife;
+  if (options.intervals.method == IntervalMethod::bootstrap_t) {
+    const SyntheticSiloOptions silo = bootstrap_silo_options(sections, kK, IK, mu_m, muI, options.intervals.cell);
+    Options rep = options;
+    rep.scan.friction_ratio = s.plateau.mu_I_method;
+    std::array<double, kQuantities> logv{};
+    for (int q = 0; q < kQuantities; ++q) logv[q] = std::log(J.value[q]);
+    const BootstrapTResult b = bootstrap_t(silo, options.intervals.bootstrap_samples, options.intervals.seed, logv,
+                                           [&rep](const SyntheticSilo& x) { return replicate_estimate(x, rep); });
+    for (int q = 0; q < kQuantities; ++q) {
+      out[q]->lower = J.value[q] * std::exp(-b.t_hi[q] * J.se_log[q]);
+      out[q]->upper = J.value[q] * std::exp(-b.t_lo[q] * J.se_log[q]);
+    }
+    s.interval_method = IntervalMethod::bootstrap_t;
+    s.interval_bootstrap_samples = b.samples;
   }
   s.mu_m_deterministic = 1 / (s.fit.alpha * kK);
   s.have_parameters = true;

@@ -49,7 +49,7 @@ const ParameterSet kSets[] = {
 struct Cell {
   std::vector<std::vector<double>> values, ses;  // [quantity][replicate]
   std::vector<double> truth;
-  std::vector<int> covered, defined;
+  std::vector<int> covered, defined, below, above;  // interval misses: truth below lower / above upper
   int replicates = 0, failures = 0, flagged = 0;
   double seconds = 0;
 };
@@ -59,19 +59,23 @@ std::vector<double> true_values(const SyntheticSiloOptions& t) {
   return {t.kappa_K, t.I_K, t.mu_m, t.mu_I, 1 / p.P1(), p.kappa(), p.intensity(), p.lambda()};
 }
 
-Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t seed, const Options& options) {
+Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t seed, const Options& base) {
   Cell c;
   c.truth = true_values(truth);
   c.values.assign(8, {});
   c.ses.assign(8, {});
   c.covered.assign(8, 0);
   c.defined.assign(8, 0);
+  c.below.assign(8, 0);
+  c.above.assign(8, 0);
   c.replicates = replicates;
   const auto t0 = std::chrono::steady_clock::now();
   for (int r = 0; r < replicates; ++r) {
     SyntheticSiloOptions o = truth;
     o.seed = seed + static_cast<std::uint64_t>(r);
     const SyntheticSilo silo = synthetic_silo(o);
+    Options options = base;
+    options.intervals.seed = base.intervals.seed + static_cast<std::uint64_t>(r);  // independent bootstraps
     const Summary s = estimate(silo.wall, silo.sections, options);
     if (!s.have_parameters) {
       ++c.failures;
@@ -83,6 +87,8 @@ Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t s
       c.values[q].push_back(e[q].value);
       c.ses[q].push_back(e[q].se);
       c.covered[q] += e[q].lower <= c.truth[q] && c.truth[q] <= e[q].upper;
+      c.below[q] += c.truth[q] < e[q].lower;
+      c.above[q] += c.truth[q] > e[q].upper;
     }
   }
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -90,22 +96,24 @@ Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t s
 }
 
 struct Row {
-  double mean, sd, mean_se, rms_z, coverage;
+  double mean, sd, mean_se, rms_z, coverage, below, above, se_ratio;  // se_ratio = sqrt(mean se^2) / sd
 };
 
 Row row_of(const Cell& c, int q) {
   const std::vector<double>& v = c.values[q];
   const double n = static_cast<double>(v.size());
-  double m = 0, m2 = 0, mse = 0, z2 = 0;
+  double m = 0, m2 = 0, mse = 0, z2 = 0, se2 = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     m += v[i];
     m2 += v[i] * v[i];
     mse += c.ses[q][i];
+    se2 += c.ses[q][i] * c.ses[q][i];
     const double z = (v[i] - c.truth[q]) / c.ses[q][i];
     z2 += z * z;
   }
   m /= n;
-  return {m, std::sqrt(std::max(m2 / n - m * m, 0.0)), mse / n, std::sqrt(z2 / n), c.covered[q] / n};
+  const double sd = std::sqrt(std::max(m2 / n - m * m, 0.0));
+  return {m, sd, mse / n, std::sqrt(z2 / n), c.covered[q] / n, c.below[q] / n, c.above[q] / n, std::sqrt(se2 / n) / sd};
 }
 
 std::vector<std::string> split(const std::string& text) {
@@ -117,13 +125,14 @@ std::vector<std::string> split(const std::string& text) {
 }
 
 void print_cell(const Cell& c, int n) {
-  std::printf("%-10s %10s %10s %9s %10s %10s %7s %9s %9s\n", "parameter", "truth", "mean", "rel.bias", "sd", "mean se",
-              "rms z", "coverage", "+-2se");
+  std::printf("%-10s %10s %10s %9s %10s %10s %8s %7s %9s %9s %7s %7s\n", "parameter", "truth", "mean", "rel.bias", "sd",
+              "mean se", "rmsse/sd", "rms z", "coverage", "+-2se", "low", "high");
   for (int q = 0; q < 8; ++q) {
     const Row r = row_of(c, q);
-    std::printf("%-10s %10.5g %10.5g %+8.2f%% %10.4g %10.4g %7.3f %8.1f%% %8.1f%%\n", kNames[q], c.truth[q], r.mean,
-                100 * (r.mean - c.truth[q]) / c.truth[q], r.sd, r.mean_se, r.rms_z, 100 * r.coverage,
-                200 * std::sqrt(r.coverage * (1 - r.coverage) / n));
+    std::printf("%-10s %10.5g %10.5g %+8.2f%% %10.4g %10.4g %8.3f %7.3f %8.1f%% %8.1f%% %6.1f%% %6.1f%%\n", kNames[q],
+                c.truth[q], r.mean, 100 * (r.mean - c.truth[q]) / c.truth[q], r.sd, r.mean_se, r.se_ratio, r.rms_z,
+                100 * r.coverage,
+                200 * std::sqrt(r.coverage * (1 - r.coverage) / n), 100 * r.below, 100 * r.above);
   }
 }
 
@@ -172,8 +181,12 @@ int table_mode(const std::string& sets_text, const std::string& depths_text, int
       table += buf;
       ok = ok && c.failures <= c.replicates / 100;
     }
-  std::printf("\ncoverage of the 95%% intervals (%d silos per cell, seeds %llu..; * outside [93%%, 97%%])\n\n%s", replicates,
-              static_cast<unsigned long long>(seed), table.c_str());
+  std::printf("\ncoverage of the 95%% intervals (%s, %d silos per cell, seeds %llu..; * outside [93%%, 97%%])\n\n%s",
+              options.intervals.method == IntervalMethod::jackknife
+                  ? "joint jackknife"
+                  : ("bootstrap-t, B = " + std::to_string(options.intervals.bootstrap_samples) + ", interval seeds " +
+                     std::to_string(options.intervals.seed) + "..").c_str(),
+              replicates, static_cast<unsigned long long>(seed), table.c_str());
   std::printf("\nall cells within [93%%, 97%%]: %s\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }
@@ -217,6 +230,19 @@ int main(int argc, char** argv) {
   app.add_option("--mu-I-method", mu_I_method,
                  "mu_I estimator: auto (default; mle here, the synthetic shear is >= 0), mle, or sd (the paper's sd ratio)")
       ->check(janssen::cli::check_option::one_of({"auto", "mle", "sd"}));
+  std::string interval_method = "bootstrap";
+  app.add_option("--interval-method", interval_method,
+                 "95% intervals: bootstrap (default; studentized parametric bootstrap) or jackknife (t_{B-1})")
+      ->check(janssen::cli::check_option::one_of({"bootstrap", "jackknife"}));
+  int interval_samples = 199;
+  app.add_option("--interval-samples", interval_samples, "silos per interval bootstrap (default 199)")
+      ->check(janssen::cli::check_option::integer_range(19, 100000));
+  std::uint64_t interval_seed = 20260615;
+  app.add_option("--interval-seed", interval_seed, "interval bootstrap seed of replicate 0; replicate r uses seed + r");
+  int jackknife_blocks = 0;
+  app.add_option("--jackknife-blocks", jackknife_blocks, "jackknife blocks B (default 0: automatic)");
+  std::string plateau;
+  app.add_option("--plateau", plateau, "plateau range lo,hi of h (default 0.3,0.7)");
   std::string export_dir;
   app.add_option("--export-csv", export_dir,
                  "write replicate 0 as <dir>/wall.csv and <dir>/section.csv (the `janssen estimate` inputs) and exit");
@@ -238,6 +264,20 @@ int main(int argc, char** argv) {
   if (mu_I_method == "sd") options.scan.friction_ratio = FrictionRatioMethod::sd_ratio;
   if (mu_I_method == "mle") options.scan.friction_ratio = FrictionRatioMethod::gamma_intensities;
   options.prediction_points = 2;
+  options.scan.jackknife_blocks = jackknife_blocks;
+  if (!plateau.empty()) {
+    const std::vector<std::string> p = split(plateau);
+    if (p.size() != 2) {
+      std::fprintf(stderr, "validate_estimation: --plateau %s: expected lo,hi\n", plateau.c_str());
+      return 2;
+    }
+    options.scan.plateau_lo = std::stod(p[0]);
+    options.scan.plateau_hi = std::stod(p[1]);
+  }
+  options.validate();
+  options.intervals.method = interval_method == "jackknife" ? IntervalMethod::jackknife : IntervalMethod::bootstrap_t;
+  options.intervals.bootstrap_samples = interval_samples;
+  options.intervals.seed = interval_seed;
   if (!sets_text.empty()) return table_mode(sets_text, depths_text, replicates, seed, options);
 
   const Cell c = run_cell(truth, replicates, seed, options);
@@ -245,8 +285,9 @@ int main(int argc, char** argv) {
   std::printf("validate_estimation: %d synthetic silos (depth %g R, cell %g, sections every %g), seeds %llu..%llu, %.1f s\n",
               replicates, depth, truth.cell, truth.section_spacing, static_cast<unsigned long long>(seed),
               static_cast<unsigned long long>(seed + replicates - 1), c.seconds);
-  std::printf("truth: kappa_K = %g, I_K = %g, mu_m = %g, mu_I = %g (paper e = 1.21); mu_I method %s; failed replicates: %d\n",
-              truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, mu_I_method.c_str(), c.failures);
+  std::printf("truth: kappa_K = %g, I_K = %g, mu_m = %g, mu_I = %g (paper e = 1.21); mu_I method %s; intervals %s; "
+              "failed replicates: %d\n",
+              truth.kappa_K, truth.I_K, truth.mu_m, truth.mu_I, mu_I_method.c_str(), interval_method.c_str(), c.failures);
   print_cell(c, n);
   bool ok = n > 0 && c.failures <= replicates / 100;
   for (int q = 0; q < 5; ++q) ok = ok && std::abs(row_of(c, q).coverage - 0.95) <= tolerance;

@@ -17,8 +17,10 @@
 //     realization drives both) is kept; the model-based sandwich se of alpha (predictions.hpp) is
 //     reported beside it as a diagnostic;
 //  5. derived kappa = kappa_K mu_m, I = I_K mu_I^2, lambda = kappa / I and mu_m by the delta method
-//     on the log scale (central differences) with that covariance; every interval is
-//     value x exp(-/+ t se / value), t the Student-t quantile at B - 1 degrees of freedom; with
+//     on the log scale (central differences) with that covariance; the standard errors are these
+//     jackknife ones; the 95% intervals (options.intervals): bootstrap_t (default), the studentized
+//     parametric bootstrap of bootstrap_intervals.hpp around the same se, or jackknife,
+//     value x exp(-/+ t se / value) with t the Student-t quantile at B - 1 degrees of freedom; with
 //     grain_scale = R / sqrt(a b) > 0 also I_K_grain = I_K R / sqrt(a b) and intensity_grain
 //     (intensities per grain length instead of per half-width: comparable between silo widths);
 //  6. the verdict on the Janssen fit (fit_verdict.hpp);
@@ -28,6 +30,7 @@
 // Invalid data or options throw std::invalid_argument before anything is computed. A numerical
 // failure in a stage is reported in the Summary (termination + message naming the stage and the
 // solver flag); the stages that do not depend on it are still filled in.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -45,6 +48,23 @@ enum class JanssenWeighting {
   inverse_model_variance,  // w = 1 / max(Var S(x), 1e-3 Var S(inf)) at a first uniform-weight estimate
 };
 
+// How the 95% intervals of the eight quantities are made (the estimates and se are the same).
+enum class IntervalMethod {
+  jackknife,    // value x exp(-/+ t_{B-1} se / value), B the jackknife blocks
+  bootstrap_t,  // studentized parametric bootstrap from the fitted model (bootstrap_intervals.hpp)
+};
+
+const char* to_string(IntervalMethod m);
+
+struct IntervalOptions {
+  IntervalMethod method = IntervalMethod::bootstrap_t;
+  int bootstrap_samples = 199;     // B silos drawn (bootstrap_t); order statistics 5 and 195 at B = 199
+  std::uint64_t seed = 20260615;   // replicate b draws with bootstrap_seed(seed, b)
+  double cell = 0.01;              // cell length of the drawn silos (units of R)
+  // Throws std::invalid_argument naming the field: bootstrap_samples >= 19, cell finite > 0.
+  void validate() const;
+};
+
 struct Options {
   ScanOptions scan;      // scan.x_begin, scan.x_end are set from the depth range below
   JanssenFitOptions fit; // fit.x_begin likewise; fit.bottom_layer unless x_max >= 0
@@ -58,6 +78,7 @@ struct Options {
   // R / sqrt(a b) of the filling (half-width over the grain length); 0: unknown, no *_grain estimates.
   double grain_scale = 0;
   FitVerdictOptions verdict;
+  IntervalOptions intervals;
   JanssenWeighting weighting = JanssenWeighting::uniform;
   GoodnessOfFitOptions gof;
   // Window lengths of the goodness-of-fit tests: the paper's Fig 2 (0.2, 0.5, 0.8).
@@ -106,6 +127,10 @@ struct Summary {
   std::vector<std::string> notes; // what did not degrade the estimate (alternatives not fitted, ...)
   double covariance[4][4] = {};  // theta = (kappa_K, I_K, mu_I, alpha): the joint block jackknife
   double alpha_se_model = 0;      // model-based sandwich se of alpha (janssen_fit_model_se), a diagnostic
+  // Interval method used: "bootstrap_t" or "jackknife" (also when the bootstrap was requested but the
+  // fit ran away: the wall group and intensity keep jackknife intervals).
+  IntervalMethod interval_method = IntervalMethod::jackknife;
+  int interval_bootstrap_samples = 0;  // B drawn (0: jackknife)
 
   double mu_m_deterministic = 0;  // 1 / (alpha kappa_K): what classical Janssen would infer
   std::vector<ScanRow> scan;

@@ -1,0 +1,56 @@
+#pragma once
+// Studentized (bootstrap-t) parametric bootstrap intervals for the procedure's eight quantities
+// (procedure.hpp), on the log scale. For each quantity q with estimate v_q and joint-jackknife
+// standard error se_q of log v_q, B silos are drawn from the fitted model (synthetic.hpp) with the
+// data's depth and section spacing, the whole estimate (plateau, fit, joint jackknife) is repeated
+// on each, and
+//   t*_q = (log v*_q - log v_q) / se*_q;
+// the 95% interval is [v_q exp(-t*_(hi) se_q), v_q exp(-t*_(lo) se_q)], t*_(lo), t*_(hi) the order
+// statistics k and B + 1 - k of the t*_q, k = floor(0.025 (B + 1)) (Efron & Tibshirani 1993, ch. 12;
+// Davison & Hinkley 1997, sec. 5.2). It carries the skew and bias of the estimators and the few
+// degrees of freedom of a jackknife with few blocks into the interval, which a symmetric
+// t_{B-1} interval does not. A replicate whose fit runs away (alpha unbounded, procedure.hpp)
+// enters with log alpha* = +inf and log mu_m*, log kappa*, log lambda* = -inf (these fall with
+// alpha); a replicate whose plateau fails, or a quantity whose se* is not finite and > 0, is left
+// out of that quantity's t* (counted in `used`).
+#include <array>
+#include <cstdint>
+#include <functional>
+
+#include "janssen/estimation/synthetic.hpp"
+
+namespace janssen::estimation {
+
+// The eight quantities: kappa_K, I_K, mu_m, mu_I, alpha, kappa, intensity, lambda.
+constexpr int kQuantities = 8;
+
+struct BootstrapReplicate {
+  std::array<bool, kQuantities> ok{};              // false: left out for this quantity
+  std::array<double, kQuantities> log_value{};     // may be +-inf (runaway fit)
+  std::array<double, kQuantities> se_log{};
+};
+
+struct BootstrapTResult {
+  std::array<double, kQuantities> t_lo{}, t_hi{};  // the t* order statistics (may be +-inf)
+  std::array<int, kQuantities> used{};             // replicates that entered each quantity
+  int samples = 0;                                 // B drawn
+};
+
+// The silo the bootstrap draws, given the data's sections: the data's depth (last section) and
+// mean section spacing rounded to a multiple of `cell` (at least one cell; depth rounded up to a
+// multiple of it), and the model (kappa_K, I_K, mu_m, mu_I). Throws std::invalid_argument when the
+// depth holds fewer than 10 spacings.
+SyntheticSiloOptions bootstrap_silo_options(const CrossSections& sections, double kappa_K, double I_K, double mu_m,
+                                            double mu_I, double cell = 0.01);
+
+// Seed of replicate b: splitmix64 of seed + (b + 1) x 0x9E3779B97F4A7C15 (well mixed, so replicate
+// silos share no stream with silos seeded by small consecutive integers).
+std::uint64_t bootstrap_seed(std::uint64_t seed, int b);
+
+// Draws `samples` silos (silo.seed = bootstrap_seed(seed, b)), runs `replicate` on each and returns
+// the t* order statistics around `log_value` (the data's estimates). samples >= 19.
+BootstrapTResult bootstrap_t(const SyntheticSiloOptions& silo, int samples, std::uint64_t seed,
+                             const std::array<double, kQuantities>& log_value,
+                             const std::function<BootstrapReplicate(const SyntheticSilo&)>& replicate);
+
+}  // namespace janssen::estimation
