@@ -95,6 +95,14 @@ void register_estimate(CLI::App& app) {
   cmd->add_option("--bootstrap-samples", args->settings.bootstrap_samples, "parametric bootstrap samples of the goodness-of-fit p-values")
       ->capture_default_str();
   cmd->add_option("--seed", args->settings.seed, "seed of the goodness-of-fit bootstrap")->capture_default_str();
+  cmd->add_option("--interval-method", args->settings.interval_method,
+                  "95% intervals: bootstrap (studentized parametric bootstrap from the fitted model) or jackknife (t_{B-1})")
+      ->capture_default_str()
+      ->check(check_option::one_of({"bootstrap", "jackknife"}));
+  cmd->add_option("--interval-samples", args->settings.interval_samples, "silos drawn by the interval bootstrap")
+      ->capture_default_str()
+      ->check(check_option::integer_range(19, 1000000));
+  cmd->add_option("--interval-seed", args->settings.interval_seed, "seed of the interval bootstrap")->capture_default_str();
   cmd->add_option("--mu-I-method", args->settings.mu_I_method,
                   "mle: sqrt(I_G/I_K) from gamma fits; sd: sd(G)/sd(K) as in the paper; auto: mle unless a shear force is < 0")
       ->capture_default_str()->check(check_option::one_of({"auto", "mle", "sd"}));

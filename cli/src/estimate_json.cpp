@@ -154,6 +154,8 @@ void write_summary_json(std::ostream& out, const Summary& s) {
   j.end_array();
   j.key("mu_m_deterministic");
   if (s.have_parameters) j.number(s.mu_m_deterministic); else j.null();
+  j.key("interval_method").text(to_string(s.interval_method));
+  j.key("interval_bootstrap_samples").integer(s.interval_bootstrap_samples);
   j.key("covariance");
   j.begin_object();
   j.key("order").begin_array();

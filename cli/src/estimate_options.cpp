@@ -95,6 +95,16 @@ janssen::estimation::Options estimation_options(const EstimateSettings& a) {
     throw std::invalid_argument("--weighting: value " + a.weighting + " is invalid: expected uniform or model-variance");
   o.weighting = a.weighting == "model-variance" ? janssen::estimation::JanssenWeighting::inverse_model_variance
                                                 : janssen::estimation::JanssenWeighting::uniform;
+  if (a.interval_method != "bootstrap" && a.interval_method != "jackknife")
+    throw std::invalid_argument("--interval-method: value " + a.interval_method +
+                                " is invalid: expected bootstrap or jackknife");
+  o.intervals.method = a.interval_method == "jackknife" ? janssen::estimation::IntervalMethod::jackknife
+                                                        : janssen::estimation::IntervalMethod::bootstrap_t;
+  if (a.interval_samples < 19)
+    throw std::invalid_argument("--interval-samples: value " + std::to_string(a.interval_samples) +
+                                " is invalid: expected an integer >= 19");
+  o.intervals.bootstrap_samples = a.interval_samples;
+  o.intervals.seed = a.interval_seed;
   o.gof.bootstrap_samples = a.bootstrap_samples;
   o.gof.seed = a.seed;
   o.validate();

@@ -19,12 +19,15 @@ struct EstimateSettings {
   int jackknife_blocks = 0;            // 0: automatic
   int bootstrap_samples = 199;
   std::uint64_t seed = 20260613;       // goodness-of-fit bootstrap
+  std::string interval_method = "bootstrap";  // 95% intervals: bootstrap (studentized, parametric) or jackknife
+  int interval_samples = 199;          // silos drawn by the interval bootstrap
+  std::uint64_t interval_seed = 20260615;
   std::string mu_I_method = "auto";    // auto, mle, sd
   std::string weighting = "uniform";   // uniform, model-variance
 };
 
 // Parses h_grid and plateau (parse_h_grid, parse_pair: errors name --h-grid, --plateau), maps the
-// names (std::invalid_argument naming --mu-I-method or --weighting for an unknown one), sets
+// names (std::invalid_argument naming --mu-I-method, --weighting or --interval-method for an unknown one), sets
 // grain_scale = R / sqrt(a b) when half_width and ab are both > 0 (std::invalid_argument naming
 // the missing one when only one is), validates.
 janssen::estimation::Options estimation_options(const EstimateSettings& s);

@@ -65,7 +65,7 @@ BootstrapTResult bootstrap_t(const SyntheticSiloOptions& silo, int samples, std:
     const int n = static_cast<int>(v.size());
     out.used[q] = n;
     // Order statistics k and n + 1 - k (1-based), k = floor(0.025 (n + 1)); none: unbounded.
-    const int k = static_cast<int>(std::floor(0.025 * (n + 1)));
+    const int k = static_cast<int>(std::floor(0.025 * (n + 1) + 1e-9));
     out.t_lo[q] = k >= 1 ? v[static_cast<std::size_t>(k - 1)] : -inf;
     out.t_hi[q] = k >= 1 ? v[static_cast<std::size_t>(n - k)] : inf;
   }

@@ -99,7 +99,8 @@ def estimate(wall_x, wall_side, wall_normal, wall_shear, section_x, section_S, *
     depths / R left out at the bottom and the top; x_min, x_max the depth range / R (replace the
     layers when >= 0); half_width R [m] and ab the grain area a b [m^2] (both, for I_K_grain);
     verdict_samples; jackknife_blocks (0: automatic); bootstrap_samples and seed of the
-    goodness-of-fit bootstrap; mu_I_method "auto", "mle" or "sd"; weighting "uniform" or
+    goodness-of-fit bootstrap; interval_method "bootstrap" (studentized parametric bootstrap) or
+    "jackknife", interval_samples and interval_seed of the interval bootstrap; mu_I_method "auto", "mle" or "sd"; weighting "uniform" or
     "model-variance".
 
     Returns the summary: "termination", "message", the estimates kappa_K, I_K, mu_m, mu_I, alpha,

@@ -268,6 +268,9 @@ except I_K and mu_I, which may be 0 (deterministic).)doc")
       .def_readwrite("jackknife_blocks", &janssen::cli::EstimateSettings::jackknife_blocks)
       .def_readwrite("bootstrap_samples", &janssen::cli::EstimateSettings::bootstrap_samples)
       .def_readwrite("seed", &janssen::cli::EstimateSettings::seed)
+      .def_readwrite("interval_method", &janssen::cli::EstimateSettings::interval_method)
+      .def_readwrite("interval_samples", &janssen::cli::EstimateSettings::interval_samples)
+      .def_readwrite("interval_seed", &janssen::cli::EstimateSettings::interval_seed)
       .def_readwrite("mu_I_method", &janssen::cli::EstimateSettings::mu_I_method)
       .def_readwrite("weighting", &janssen::cli::EstimateSettings::weighting);
   m.def("_estimate_json", &estimate_json, py::arg("wall_x"), py::arg("wall_side"), py::arg("wall_normal"),

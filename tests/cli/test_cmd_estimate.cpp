@@ -70,11 +70,21 @@ TEST_CASE("janssen estimate: writes a JSON summary with every named key and its 
     INFO(k);
     CHECK(j.at(k).is_number());
     CHECK(j.at(std::string(k) + "_se").get<double>() > 0);
+    CHECK(j.at(std::string(k) + "_interval").size() == 2);
   }
+  CHECK(j.at("interval_method") == "bootstrap_t");  // the default, B = 199
+  CHECK(j.at("interval_bootstrap_samples") == 199);
   CHECK(j.at("termination") == "success");
   CHECK(j.at("window_scan").size() == 4);
   CHECK(j.at("plateau").at("h_used").size() == 2);
   CHECK(j.at("goodness_of_fit").size() == 3);
+  const fs::path jk = dir / "jackknife.json";
+  REQUIRE(run({"--wall-csv", (dir / "wall.csv").string(), "--section-csv", (dir / "section.csv").string(),
+               "--interval-method", "jackknife", "--bootstrap-samples", "19", "--json", jk.string()}) == "");
+  const nlohmann::json k = nlohmann::json::parse(std::ifstream(jk));
+  CHECK(k.at("interval_method") == "jackknife");
+  CHECK(k.at("interval_bootstrap_samples") == 0);
+  CHECK(k.at("alpha_interval").size() == 2);
   // Refuses to overwrite without --force.
   CHECK_THAT(run({"--wall-csv", (dir / "wall.csv").string(), "--section-csv", (dir / "section.csv").string(),
                   "--bootstrap-samples", "19", "--json", out.string()}),

@@ -12,4 +12,11 @@ janssen_add_catch_test(test_estimation
     test_ensemble.cpp
     test_fit_verdict.cpp
     test_comparison.cpp
+    test_bootstrap_intervals.cpp
   LIBS janssen::estimation LABELS estimation)
+if(JANSSEN_LONG_TESTS)
+  # Coverage of the default bootstrap-t intervals over 200 synthetic silos (a few minutes).
+  janssen_add_catch_test(test_estimation_coverage
+    SOURCES test_interval_coverage.cpp
+    LIBS janssen::estimation LABELS "estimation;long")
+endif()

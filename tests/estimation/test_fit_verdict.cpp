@@ -19,6 +19,7 @@ Options fast_options() {
   o.prediction_points = 2;
   o.top_layer = 0;  // synthetic silos have no hydrostatic top layer
   o.verdict.bootstrap_samples = 49;
+  o.intervals.method = IntervalMethod::jackknife;  // the intervals are not tested here
   return o;
 }
 

@@ -28,6 +28,7 @@ TEST_CASE("estimate: a synthetic silo gives every estimate with a standard error
   // validate_estimation over many silos.
   Options o;
   o.gof.bootstrap_samples = 49;
+  o.intervals.bootstrap_samples = 39;  // the default method (bootstrap_t) with fewer silos
   const Summary s = estimate(silo().wall, silo().sections, o);
   INFO(s.message);
   REQUIRE(s.termination == Termination::success);
@@ -63,6 +64,7 @@ TEST_CASE("estimate: with inverse-model-variance weights the fit still recovers 
   Options o;
   o.weighting = JanssenWeighting::inverse_model_variance;
   o.gof_h = {};
+  o.intervals.method = IntervalMethod::jackknife;  // intervals: test_bootstrap_intervals.cpp
   const Summary s = estimate(silo().wall, silo().sections, o);
   REQUIRE(s.have_parameters);
   const SyntheticSiloOptions t;
@@ -86,6 +88,7 @@ TEST_CASE("estimate: a goodness-of-fit window longer than the silo gives a parti
   Options o;
   o.gof_h = {100.0};
   o.gof.bootstrap_samples = 19;
+  o.intervals.method = IntervalMethod::jackknife;
   const Summary s = estimate(silo().wall, silo().sections, o);
   CHECK(s.termination == Termination::partial);
   CHECK(s.have_parameters);
@@ -110,6 +113,7 @@ TEST_CASE("estimate: I_K_grain and intensity_grain are I_K and I times R / sqrt(
   o.gof_h = {};
   o.verdict.bootstrap_samples = 0;
   o.grain_scale = 20.0;  // e.g. R = 0.2 m, a b = 1e-4 m^2
+  o.intervals.bootstrap_samples = 19;
   const Summary s = estimate(silo().wall, silo().sections, o);
   REQUIRE(s.have_grain);
   CHECK(s.I_K_grain.value == s.I_K.value * 20.0);
@@ -134,6 +138,7 @@ TEST_CASE("estimate: with a hydrostatic top ramp mu_I stays unbiased within 3 SE
   o.gof_h = {};
   o.prediction_points = 2;
   o.verdict.bootstrap_samples = 0;
+  o.intervals.method = IntervalMethod::jackknife;  // mu_I's value only
   Options from_top = o;
   from_top.top_layer = 0;
   std::vector<double> mu, mu_top;

@@ -1,11 +1,13 @@
 // validate_estimation: the section-4 procedure on synthetic silos drawn from the model with known
 // parameters (janssen::estimation::synthetic_silo). For each of kappa_K, I_K, mu_m, mu_I, alpha and
 // the derived kappa, I, lambda it prints the bias, the spread of the estimates against the mean
-// reported standard error, the rms z-score (estimate - truth) / se and the coverage of the reported
-// 95% intervals.
+// reported standard error (and sqrt(mean se^2) / sd), the rms z-score (estimate - truth) / se, the
+// coverage of the reported 95% intervals and the share of misses on each side (truth below the
+// lower / above the upper end). Intervals: --interval-method bootstrap (the procedure's default,
+// bootstrap-t with --interval-samples silos, seed --interval-seed + replicate) or jackknife.
 //  - single-cell mode (default): the paper's e = 1.21 values at --depth; exit status 1 when a
 //    coverage of the five estimated parameters leaves 95% +- tolerance (default 3 points; in --quick
-//    mode 8 points, which at 100 replicates is 3.7 binomial standard errors);
+//    mode, 100 replicates at depth 5 R with B = 39, 8 points: 3.7 binomial standard errors);
 //  - coverage-table mode (--sets, --depths): one cell per parameter set and depth, a markdown table
 //    of the coverage of all eight quantities (docs/estimation.md); exit status 1 when one leaves
 //    [93%, 97%].
@@ -222,7 +224,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 20260613;
   app.add_option("--replicates", replicates, "number of synthetic silos (per cell; default 1000; --quick: 100)")
       ->check(janssen::cli::check_option::integer_range(10, 1000000));
-  app.add_flag("--quick", quick, "100 replicates, coverage tolerance 8 points (for the default ctest run)");
+  app.add_flag("--quick", quick, "100 replicates at depth 5 R, B = 39, coverage tolerance 8 points (for the default ctest run)");
   app.add_option("--depth", depth, "fill depth in units of R (default 40)")->check(janssen::cli::check_option::positive());
   app.add_option("--seed", seed, "seed of replicate 0; replicate r uses seed + r");
   app.add_option("--tolerance", tolerance, "allowed |coverage - 0.95| (default 0.03; --quick: 0.08)");
@@ -235,7 +237,7 @@ int main(int argc, char** argv) {
                  "95% intervals: bootstrap (default; studentized parametric bootstrap) or jackknife (t_{B-1})")
       ->check(janssen::cli::check_option::one_of({"bootstrap", "jackknife"}));
   int interval_samples = 199;
-  app.add_option("--interval-samples", interval_samples, "silos per interval bootstrap (default 199)")
+  app.add_option("--interval-samples", interval_samples, "silos per interval bootstrap (default 199; --quick: 39)")
       ->check(janssen::cli::check_option::integer_range(19, 100000));
   std::uint64_t interval_seed = 20260615;
   app.add_option("--interval-seed", interval_seed, "interval bootstrap seed of replicate 0; replicate r uses seed + r");
@@ -252,6 +254,8 @@ int main(int argc, char** argv) {
   app.add_option("--depths", depths_text, "coverage-table mode: comma list of fill depths in units of R (default 5,10,20)");
   CLI11_PARSE(app, argc, argv);
   if (quick && app.count("--replicates") == 0) replicates = 100;
+  if (quick && app.count("--interval-samples") == 0) interval_samples = 39;  // order statistics 1 and 39: 2.5% tails
+  if (quick && app.count("--depth") == 0) depth = 5;  // shallow, where the interval method matters (and cheap)
   if (tolerance < 0) tolerance = quick ? 0.08 : 0.03;
 
   SyntheticSiloOptions truth;

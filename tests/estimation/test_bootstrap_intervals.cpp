@@ -1,0 +1,166 @@
+// The studentized parametric bootstrap intervals (bootstrap_intervals.hpp, procedure.hpp step 5).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "janssen/estimation/bootstrap_intervals.hpp"
+#include "janssen/estimation/procedure.hpp"
+#include "janssen/estimation/synthetic.hpp"
+
+using namespace janssen::estimation;
+
+namespace {
+
+SyntheticSilo shallow_silo(std::uint64_t seed) {
+  SyntheticSiloOptions o;  // the paper's e = 2.25 values at depth 10 R
+  o.kappa_K = 0.70;
+  o.I_K = 0.15;
+  o.mu_m = 0.412;
+  o.mu_I = 0.528;
+  o.depth = 10;
+  o.seed = seed;
+  return synthetic_silo(o);
+}
+
+Options fast_options(int samples) {
+  Options o;
+  o.top_layer = 0;  // synthetic silos have no hydrostatic layer
+  o.gof_h = {};
+  o.verdict.bootstrap_samples = 0;
+  o.prediction_points = 2;
+  o.intervals.bootstrap_samples = samples;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("bootstrap_t takes the order statistics 5 and 195 of 199 studentized replicates", "[estimation][bootstrap]") {
+  SyntheticSiloOptions silo;
+  silo.depth = 1;
+  silo.section_spacing = 0.1;
+  int b = 0;
+  std::array<double, kQuantities> centre{};
+  // Replicate b: log value (b - 100) / 10 with se 0.1, so t* = b - 100 for b = 0 ... 198.
+  const BootstrapTResult r = bootstrap_t(silo, 199, 7, centre, [&b](const SyntheticSilo&) {
+    BootstrapReplicate x;
+    for (int q = 0; q < kQuantities; ++q) {
+      x.ok[q] = true;
+      x.log_value[q] = (b - 100) / 10.0;
+      x.se_log[q] = 0.1;
+    }
+    ++b;
+    return x;
+  });
+  CHECK(r.samples == 199);
+  for (int q = 0; q < kQuantities; ++q) {
+    CHECK(r.used[q] == 199);
+    CHECK(r.t_lo[q] == Approx(-96).epsilon(1e-12));  // 5th smallest: b = 4
+    CHECK(r.t_hi[q] == Approx(94).epsilon(1e-12));   // 195th smallest: b = 194
+  }
+}
+
+TEST_CASE("bootstrap_t counts a runaway replicate as an unbounded alpha and leaves out replicates without an se",
+          "[estimation][bootstrap]") {
+  SyntheticSiloOptions silo;
+  silo.depth = 1;
+  silo.section_spacing = 0.1;
+  int b = 0;
+  const double inf = std::numeric_limits<double>::infinity();
+  const BootstrapTResult r = bootstrap_t(silo, 39, 7, {}, [&](const SyntheticSilo&) {
+    BootstrapReplicate x;
+    for (int q = 0; q < kQuantities; ++q) {
+      x.ok[q] = q != 1 || b % 2 == 0;                 // I_K: every other replicate left out
+      x.log_value[q] = q == 4 && b == 0 ? inf : 0.01 * b;  // alpha of replicate 0 ran away
+      x.se_log[q] = q == 3 && b == 5 ? 0.0 : 0.01;    // mu_I of replicate 5 has no se
+    }
+    ++b;
+    return x;
+  });
+  // k = floor(0.025 x 40) = 1: the smallest and the largest t*.
+  CHECK(r.used[0] == 39);
+  CHECK(r.t_lo[0] == Approx(0).margin(1e-12));
+  CHECK(r.t_hi[0] == Approx(38).epsilon(1e-12));
+  CHECK(r.used[3] == 38);
+  CHECK(r.t_hi[4] == inf);  // the runaway replicate is the largest alpha
+  CHECK(r.t_lo[4] == Approx(1).epsilon(1e-12));
+  // I_K: 20 replicates, k = floor(0.025 x 21) = 0: no order statistic, the interval is unbounded.
+  CHECK(r.used[1] == 20);
+  CHECK(r.t_lo[1] == -inf);
+  CHECK(r.t_hi[1] == inf);
+}
+
+TEST_CASE("bootstrap silos take the data's depth and section spacing and well-mixed seeds", "[estimation][bootstrap]") {
+  CrossSections s;
+  for (int j = 1; j <= 189; ++j) s.add(0.05 * j, 0.1 * j);
+  const SyntheticSiloOptions o = bootstrap_silo_options(s, 0.7, 0.15, 0.412, 0.528);
+  CHECK(o.section_spacing == Approx(0.05));
+  CHECK(o.depth == Approx(9.45));
+  CHECK(o.kappa_K == 0.7);
+  CHECK(o.mu_I == 0.528);
+  CrossSections few;
+  for (int j = 1; j <= 5; ++j) few.add(0.05 * j, 0.1 * j);
+  CHECK_THROWS_WITH(bootstrap_silo_options(few, 0.7, 0.15, 0.412, 0.528), Catch::Contains("sections"));
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t seed = 20260613; seed < 20260623; ++seed)
+    for (int b = 0; b < 20; ++b) seeds.insert(bootstrap_seed(seed, b));
+  CHECK(seeds.size() == 200);
+  CHECK(bootstrap_seed(20260613, 0) > (1ULL << 40));  // far from the small consecutive silo seeds
+}
+
+TEST_CASE("estimate: the bootstrap-t intervals are reproducible from the seed and keep the estimates and se",
+          "[estimation][bootstrap]") {
+  const SyntheticSilo silo = shallow_silo(20260613);
+  Options o = fast_options(39);
+  const Summary a = estimate(silo.wall, silo.sections, o);
+  const Summary b = estimate(silo.wall, silo.sections, o);
+  o.intervals.seed += 1;
+  const Summary c = estimate(silo.wall, silo.sections, o);
+  o.intervals.method = IntervalMethod::jackknife;
+  const Summary j = estimate(silo.wall, silo.sections, o);
+  INFO(a.message);
+  REQUIRE(a.have_parameters);
+  CHECK(a.interval_method == IntervalMethod::bootstrap_t);
+  CHECK(a.interval_bootstrap_samples == 39);
+  CHECK(j.interval_method == IntervalMethod::jackknife);
+  CHECK(j.interval_bootstrap_samples == 0);
+  const Estimate Summary::*q[kQuantities] = {&Summary::kappa_K, &Summary::I_K,   &Summary::mu_m,      &Summary::mu_I,
+                                             &Summary::alpha,   &Summary::kappa, &Summary::intensity, &Summary::lambda};
+  int differ = 0;
+  for (auto m : q) {
+    const Estimate &ea = a.*m, &eb = b.*m, &ec = c.*m, &ej = j.*m;
+    CHECK(ea.lower == eb.lower);  // same seed: bit-identical
+    CHECK(ea.upper == eb.upper);
+    differ += ea.lower != ec.lower || ea.upper != ec.upper;
+    CHECK(ea.value == ej.value);  // the estimates and standard errors are the jackknife's
+    CHECK(ea.se == ej.se);
+    CHECK(ea.lower < ea.value);
+    CHECK(ea.upper > ea.value);
+  }
+  CHECK(differ == kQuantities);
+}
+
+TEST_CASE("estimate: the jackknife interval method is the log-scale t interval at B - 1 degrees of freedom",
+          "[estimation][bootstrap]") {
+  const SyntheticSilo silo = shallow_silo(20260614);
+  Options o = fast_options(19);
+  o.intervals.method = IntervalMethod::jackknife;
+  const Summary s = estimate(silo.wall, silo.sections, o);
+  REQUIRE(s.have_parameters);
+  // B = floor(10 / 0.7) = 14 blocks: t_13 = 2.160368652
+  const double t = 2.160368652;
+  for (const Estimate& e : {s.mu_m, s.alpha, s.kappa, s.lambda}) {
+    CHECK(e.lower == Approx(e.value * std::exp(-t * e.se / e.value)).epsilon(1e-8));
+    CHECK(e.upper == Approx(e.value * std::exp(t * e.se / e.value)).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("IntervalOptions rejects fewer than 19 bootstrap samples naming the field", "[estimation][bootstrap]") {
+  Options o;
+  o.intervals.bootstrap_samples = 18;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("bootstrap_samples") && Catch::Contains("18"));
+  o.intervals.bootstrap_samples = 199;
+  o.intervals.cell = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("cell"));
+}
