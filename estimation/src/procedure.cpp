@@ -270,7 +270,7 @@ void parameters(Summary& s, const CrossSections& sections, const Options& option
   Estimate* out[kQuantities] = {&s.kappa_K, &s.I_K, &s.mu_m, &s.mu_I, &s.alpha, &s.kappa, &s.intensity, &s.lambda};
   for (int q : {2, 4, 5, 6, 7}) *out[q] = log_interval(J.value[q], J.value[q] * J.se_log[q], t);  // wall group: the plateau's
   s.interval_method = IntervalMethod::jackknife;
-  if (options.intervals.method == IntervalMethod::bootstrap_t) {
+  if (options.intervals.method == IntervalMethod::bootstrap_t) try {
     const SyntheticSiloOptions silo = bootstrap_silo_options(sections, kK, IK, mu_m, muI, options.intervals.cell);
     Options rep = options;
     rep.scan.friction_ratio = s.plateau.mu_I_method;
@@ -284,6 +284,9 @@ void parameters(Summary& s, const CrossSections& sections, const Options& option
     }
     s.interval_method = IntervalMethod::bootstrap_t;
     s.interval_bootstrap_samples = b.samples;
+  } catch (const std::exception& e) {
+    // the jackknife intervals stay; the estimate is not degraded
+    s.notes.push_back(std::string("interval bootstrap: ") + e.what() + "; the intervals are the jackknife's");
   }
   s.mu_m_deterministic = 1 / (s.fit.alpha * kK);
   s.have_parameters = true;

@@ -164,3 +164,18 @@ TEST_CASE("IntervalOptions rejects fewer than 19 bootstrap samples naming the fi
   o.intervals.cell = 0;
   CHECK_THROWS_WITH(o.validate(), Catch::Contains("cell"));
 }
+
+TEST_CASE("estimate: when no bootstrap silo can be drawn the jackknife intervals stay and a note says why",
+          "[estimation][bootstrap]") {
+  // Sections every 1.25 R over 10 R: fewer than 10 spacings, bootstrap_silo_options refuses.
+  const SyntheticSilo full = shallow_silo(20260615);
+  SyntheticSilo coarse{full.wall, {}};
+  for (std::size_t j = 0; j < full.sections.size(); j += 25) coarse.sections.add(full.sections.x[j], full.sections.S[j]);
+  const Summary s = estimate(coarse.wall, coarse.sections, fast_options(39));
+  INFO(s.message);
+  REQUIRE(s.have_parameters);
+  CHECK(s.termination == Termination::success);
+  CHECK(s.interval_method == IntervalMethod::jackknife);
+  REQUIRE(s.notes.size() == 1);
+  CHECK_THAT(s.notes[0], Catch::Contains("interval bootstrap") && Catch::Contains("jackknife"));
+}
