@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 """Figures and tables of docs/fields.md from `janssen measure --stress-field --csv-dir` folders.
-Usage: fields_figures.py OUT_DIR --silo LABEL=DIR [--silo ...] [--heap LABEL=DIR1,DIR2,...] [--bin 0.2]
-Silo folders need stress_field.csv and stress_field_stats.json; heap folders floor.csv and heap.json.
+Usage: fields_figures.py OUT_DIR --silo LABEL=DIR [--silo ...] [--ensemble LABEL=ENSEMBLE_DIR ...]
+                         [--heap LABEL=DIR1,DIR2,...] [--bin 0.2]
+Silo folders need stress_field.csv and stress_field_stats.json; --ensemble pools the K-field statistics of
+the fillings ENSEMBLE_DIR/realizations/r*/stress_field_stats.json (an ensemble or a study level; mean +- se over
+fillings); heap folders floor.csv and heap.json.
 Writes OUT_DIR/fields_*.png and prints markdown tables (stdout)."""
 import argparse
 import csv
+import glob
 import json
 import math
 import os
@@ -20,10 +24,108 @@ def gamma_pdf(x, k, lam):
     return math.exp(k * math.log(lam) + (k - 1) * math.log(x) - lam * x - math.lgamma(k)) if x > 0 else 0.0
 
 
+def mean_se(values):
+    v = [x for x in values if x is not None and math.isfinite(x)]
+    n = len(v)
+    if n == 0:
+        return float("nan"), float("nan"), 0
+    m = sum(v) / n
+    se = math.sqrt(sum((x - m) ** 2 for x in v) / (n - 1) / n) if n > 1 else float("nan")
+    return m, se, n
+
+
+def fisher_combined_p(ps):
+    """Fisher's method: X = -2 sum ln p_i ~ chi^2(2n) for n independent tests;
+    P(chi^2(2n) > X) = exp(-X/2) sum_{k<n} (X/2)^k / k!."""
+    ps = [max(p, 1e-300) for p in ps]
+    half = -sum(math.log(p) for p in ps)
+    term, total = 1.0, 1.0
+    for k in range(1, len(ps)):
+        term *= half / k
+        total += term
+    return min(1.0, math.exp(-half) * total)
+
+
+def pool_ensembles(specs, out, plt):
+    """K-field statistics pooled over fillings: mean +- se (sd / sqrt(n)) of each filling's value."""
+    rows = [
+        ("K mean (interior)", lambda s: s["K_mean"]),
+        ("K sd", lambda s: s["K_sd"]),
+        ("gamma shape k (all nodes)", lambda s: s["gamma_fit_all_nodes"]["shape"]),
+        ("intensity I = 2 Var K L_int (R)", lambda s: s["intensity_all"]),
+        ("correlation length, depth (integral, d)", lambda s: s["correlation_length_depth"]["integral_d"]),
+        ("correlation length, width (integral, d)", lambda s: s["correlation_length_width"]["integral_d"]),
+        ("K, centre column", lambda s: s["columns"][0]["mean"]),
+        ("intensity, centre column (R)", lambda s: s["columns"][0]["intensity"]),
+        ("K, wall column (field)", lambda s: s["wall"]["K_field_mean"]),
+        ("intensity, wall column (R)", lambda s: s["columns"][-1]["intensity"]),
+        ("K at the wall, traction / S (the paper's K)", lambda s: s["wall"]["K_wall_mean"]),
+    ]
+    groups = []
+    for spec in specs:
+        label, root = spec.split("=", 1)
+        paths = sorted(glob.glob(os.path.join(glob.escape(root), "realizations", "r*", "stress_field_stats.json")))
+        stats = [json.load(open(p)) for p in paths]
+        if stats:
+            groups.append((label, stats))
+    if not groups:
+        return
+    print()
+    print("| quantity | " + " | ".join(f"{lab} (n = {len(st)})" for lab, st in groups) + " |")
+    print("|---|" + "---|" * len(groups))
+    for name, get in rows:
+        cells = []
+        for _, stats in groups:
+            m, se, _ = mean_se([get(s) for s in stats])
+            cells.append(f"{m:.3f} +- {se:.3f}")
+        print(f"| {name} | " + " | ".join(cells) + " |")
+    cells = []
+    for _, stats in groups:
+        gofs = [s["goodness_of_fit_thinned"] for s in stats]
+        tested = [g for g in gofs if "ks_p_value" in g]
+        rej = sum(1 for g in tested if g["ks_p_value"] < 0.05 or g["ad_p_value"] < 0.05)
+        best = {}
+        for g in tested:
+            best[g.get("best_by_aic", "-")] = best.get(g.get("best_by_aic", "-"), 0) + 1
+        thin = sum(g["n"] for g in gofs) / len(gofs)
+        fisher = (f"; Fisher combined p: KS {fisher_combined_p([g['ks_p_value'] for g in tested]):.3g}, "
+                  f"AD {fisher_combined_p([g['ad_p_value'] for g in tested]):.3g}") if tested else ""
+        cells.append(f"gamma rejected (KS or AD p < 0.05) in {rej} of {len(tested)}; best by AIC "
+                     + ", ".join(f"{k} {v}" for k, v in sorted(best.items())) + f"; thinned n {thin:.0f} on average"
+                     + fisher)
+    print("| goodness of fit of the gamma law (thinned nodes) | " + " | ".join(cells) + " |")
+
+    fig, axs = plt.subplots(1, 2, figsize=(10, 3.8))
+    for i, (label, stats) in enumerate(groups):
+        c = f"C{i}"
+        ncol = min(len(s["columns"]) for s in stats)
+        X = [stats[0]["columns"][j]["abs_X"] for j in range(ncol)]
+        for key, style, name in (("mean", "-", "mean"), ("intensity", "--", "intensity")):
+            ms = [mean_se([s["columns"][j][key] for s in stats]) for j in range(ncol)]
+            axs[0].errorbar(X, [m for m, _, _ in ms], yerr=[se if math.isfinite(se) else 0.0 for _, se, _ in ms], fmt=style, color=c, capsize=2,
+                            label=f"{label} {name}")
+        for key, style, name in (("correlation_depth", "-", "depth"), ("correlation_width", "--", "width")):
+            nl = min(len(s[key]) for s in stats)
+            ms = [mean_se([s[key][j]["rho"] for s in stats]) for j in range(nl)]
+            axs[1].errorbar([stats[0][key][j]["lag"] for j in range(nl)], [m for m, _, _ in ms],
+                            yerr=[se if math.isfinite(se) else 0.0 for _, se, _ in ms], fmt=style, color=c, capsize=1, label=f"{label} {name}")
+    axs[0].set_xlabel("|X| (0 centre, 1 wall)")
+    axs[0].set_title("K by column: mean, intensity (mean +- se over fillings)")
+    axs[1].axhline(0, color="k", lw=0.5)
+    axs[1].set_xlabel("lag / R")
+    axs[1].set_title("correlation of K - column mean (mean +- se)")
+    for ax in axs:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fields_K_ensemble.png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
     ap.add_argument("--silo", action="append", default=[])
+    ap.add_argument("--ensemble", action="append", default=[])
     ap.add_argument("--heap", action="append", default=[])
     ap.add_argument("--bin", type=float, default=0.2)
     a = ap.parse_args()
@@ -78,6 +180,9 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(a.out, "fields_K.png"), dpi=110)
         plt.close(fig)
+
+    if a.ensemble:
+        pool_ensembles(a.ensemble, a.out, plt)
 
     if a.heap:
         print()
