@@ -94,7 +94,7 @@ TEST_CASE("simd: AVX2 and AVX-512 jump batches are bit-identical and the scalar 
       if (rep == 0) words[0] = 0;  // extreme uniforms: 2^-33 and 1 - 2^-33
       if (rep == 1) words[0] = ~0ull;
       std::vector<detail::JumpBatch> out(kernels.size());
-      for (std::size_t k = 0; k < kernels.size(); ++k) kernels[k]->jumps(words, law, out[k]);
+      for (std::size_t k = 0; k < kernels.size(); ++k) kernels[k]->jumps(words, detail::kJumpBatch, law, out[k]);
       for (std::size_t k = 1; k < kernels.size(); ++k)
         for (int b = 0; b < detail::kJumpBatch; ++b) {
           INFO(kernels[k]->name << " jump " << b);

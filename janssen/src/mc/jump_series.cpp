@@ -127,49 +127,59 @@ inline double advance(double S, double dx, double c) {
 }
 
 // Compound Poisson jumps in depth order: spacing -log(U0) / rate, mark W = U1,
-// keep = exp(-J), J = exp(-ell W) (-log U2) / lambda, made kJumpBatch at a time by the CPU's SIMD
+// keep = exp(-J), J = exp(-ell W) (-log U2) / lambda, made in batches by the CPU's SIMD
 // kernel (simd_kernels.hpp). Uniforms are (k + 1/2) 2^-32 from both 32-bit halves of each Philox
 // word: -log U <= 22.9, so the Exp(1) spacings and sizes lose their tail beyond probability 2^-33
 // per draw (a change in law of about 2e-8 per path of 100 jumps). With drift steps, step(S) is
 // the drift over the whole spacing from the previous jump (from 0 for the first), then the jump.
 class JumpStream {
  public:
-  JumpStream(RandomStream& rng, double rate, double ell, double inv_lambda, double drift, bool drift_steps)
+  // depth: the last depth the path needs (sets the size of the first batch only).
+  JumpStream(RandomStream& rng, double rate, double ell, double inv_lambda, double drift, bool drift_steps,
+             double depth)
       : rng_(rng) {
     law_.inv_rate = 1 / rate;
     law_.ell = ell;
     law_.inv_lambda = inv_lambda;
     law_.drift = drift;
     law_.steps = drift_steps;
-    refill();
+    refill(first_count(rate * depth));
   }
   double pos() const { return pos_[i_]; }
   double w() const { return batch_.w[i_]; }
   double keep() const { return batch_.keep[i_]; }
   double step(double S) const { return S * batch_.A[i_] + batch_.B[i_]; }
   void next() {
-    if (++i_ == kBatch) refill();
+    if (++i_ == n_) refill(detail::kJumpStep);
   }
 
  private:
-  static constexpr int kBatch = detail::kJumpBatch;
-  void refill() {
-    std::uint64_t words[3 * kBatch / 2];
-    rng_.fill_u64(words, 3 * kBatch / 2);
-    kernel_(words, law_, batch_);
-    for (int b = 0; b < kBatch; ++b) {
+  // The first kernel call makes the whole multiples of kJumpStep below the mean count of jumps to the
+  // last depth (at most kJumpBatch: long independent chains for the out-of-order core, rarely any
+  // unused), the later ones kJumpStep (few unused at the end of the path).
+  static int first_count(double mean_jumps) {
+    constexpr double kMost = detail::kJumpBatch / detail::kJumpStep;
+    const double steps = std::clamp(std::floor(mean_jumps / detail::kJumpStep), 1.0, kMost);
+    return static_cast<int>(steps) * detail::kJumpStep;
+  }
+  void refill(int n) {
+    std::uint64_t words[3 * detail::kJumpBatch / 2];
+    rng_.fill_u64(words, 3 * n / 2);
+    kernel_(words, n, law_, batch_);
+    for (int b = 0; b < n; ++b) {
       last_ += batch_.spacing[b];
       pos_[b] = last_;
     }
     i_ = 0;
+    n_ = n;
   }
   RandomStream& rng_;
   const detail::JumpKernel kernel_ = detail::simd_kernels().jumps;
   detail::JumpLaw law_;
   detail::JumpBatch batch_;
   double last_ = 0;  // depth of the last jump made
-  double pos_[kBatch];
-  int i_ = 0;
+  double pos_[detail::kJumpBatch];
+  int i_ = 0, n_ = 0;
 };
 
 // One path from S(0) = 0 through the depths z: drift c between jumps, S *= keep at a jump; out[j] =
@@ -211,7 +221,7 @@ void JumpSeriesSolver::solve_path(PathWorkspace&, std::uint64_t seed, std::uint6
     return;
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
-  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda(), c, true);
+  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda(), c, true, z.back());
   walk_path(jumps, z, c, out, [](const JumpStream&, double) {}, [](std::size_t, double) {});
 }
 
@@ -226,7 +236,7 @@ void JumpSeriesSolver::solve_path_control(std::uint64_t seed, std::uint64_t path
     return;
   }
   RandomStream rng(seed, streams::kJumpSeries, path);
-  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda(), c, true);
+  JumpStream jumps(rng, rho_, ell_, 1 / params_.lambda(), c, true, z.back());
   walk_path(
       jumps, z, c, out,
       [&](const JumpStream& jump, double x) {
@@ -264,7 +274,7 @@ int JumpSeriesSolver::solve_path_levels(std::uint64_t seed, std::uint64_t path, 
     S[k] = x[k] = 0;
     c[k] = options_.drift_compensation ? a * std::exp(-(ell_ + k * kLog2)) / lambda : 0.0;
   }
-  JumpStream jumps(rng, a * ell_top, ell_top, 1 / lambda, 0.0, false);
+  JumpStream jumps(rng, a * ell_top, ell_top, 1 / lambda, 0.0, false, z.back());
   for (std::size_t j = 0; j < nz; ++j) {
     while (jumps.pos() <= z[j]) {
       // The jump belongs to level k iff ell_top W < ell_k = ell + k log 2.

@@ -12,6 +12,8 @@ RandomStream::RandomStream(std::uint64_t seed, std::uint64_t stream_id, std::uin
                            std::uint64_t substream)
     : key_{seed, stream_id}, path_(path_index), substream_(substream) {}
 
+static_assert(4 * detail::kPhiloxBlocks == 64, "RandomStream::kBuffer: the words of one Philox kernel call");
+
 void RandomStream::refill() {
   detail::simd_kernels().philox(path_, substream_, block_, key_[0], key_[1], buffer_.data());
   block_ += detail::kPhiloxBlocks;

@@ -18,14 +18,14 @@ void philox_scalar(std::uint64_t path, std::uint64_t substream, std::uint64_t fi
   }
 }
 
-void jumps_scalar(const std::uint64_t* words, const JumpLaw& law, JumpBatch& out) {
+void jumps_scalar(const std::uint64_t* words, int n, const JumpLaw& law, JumpBatch& out) {
   double u[3 * kJumpBatch];
-  for (int i = 0; i < 3 * kJumpBatch / 2; ++i) {
+  for (int i = 0; i < 3 * n / 2; ++i) {
     u[2 * i] = (static_cast<double>(words[i] >> 32) + 0.5) * 0x1.0p-32;
     u[2 * i + 1] = (static_cast<double>(words[i] & 0xffffffffu) + 0.5) * 0x1.0p-32;
   }
   const double minus_inv_rate = -law.inv_rate, minus_ell = -law.ell;
-  for (int b = 0; b < kJumpBatch; ++b) {
+  for (int b = 0; b < n; ++b) {
     out.spacing[b] = std::log(u[3 * b]) * minus_inv_rate;
     out.w[b] = u[3 * b + 1];
     out.keep[b] = std::exp(std::exp(minus_ell * u[3 * b + 1]) * std::log(u[3 * b + 2]) * law.inv_lambda);
@@ -33,13 +33,13 @@ void jumps_scalar(const std::uint64_t* words, const JumpLaw& law, JumpBatch& out
   if (!law.steps) return;
   if (law.drift > 0) {
     const double minus_drift = -law.drift, inv_drift = 1 / law.drift;
-    for (int b = 0; b < kJumpBatch; ++b) {
+    for (int b = 0; b < n; ++b) {
       const double em1 = std::expm1(minus_drift * out.spacing[b]);
       out.A[b] = (1 + em1) * out.keep[b];
       out.B[b] = -em1 * inv_drift * out.keep[b];
     }
   } else {
-    for (int b = 0; b < kJumpBatch; ++b) {
+    for (int b = 0; b < n; ++b) {
       out.A[b] = out.keep[b];
       out.B[b] = out.spacing[b] * out.keep[b];
     }

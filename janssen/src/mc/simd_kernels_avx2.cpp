@@ -38,35 +38,41 @@ struct Avx2 {
   static D log(D a) { return Sleef_finz_logd4_u10avx2(a); }
   static D exp(D a) { return Sleef_finz_expd4_u10avx2(a); }
   static D expm1(D a) { return Sleef_finz_expm1d4_u10avx2(a); }
+  static bool all_above(D a, double t) { return _mm256_movemask_pd(_mm256_cmp_pd(a, _mm256_set1_pd(t), _CMP_GT_OQ)) == 0xf; }
 };
 
-// Philox4x64-10 of 4 blocks in the lanes; out[4 i + k] = word k of block first_block + i.
-void philox4(std::uint64_t path, std::uint64_t substream, std::uint64_t first_block, std::uint64_t key0,
+// Philox4x64-10 of 8 blocks, two sets of 4 in the lanes; out[4 i + k] = word k of block first_block + i.
+void philox8(std::uint64_t path, std::uint64_t substream, std::uint64_t first_block, std::uint64_t key0,
              std::uint64_t key1, std::uint64_t* out) {
-  V x[4];
-  philox_lanes<Avx2>(path, substream, first_block, key0, key1, x);
-  // 4 x 4 transpose: lanes to blocks.
-  const V a = _mm256_unpacklo_epi64(x[0], x[1]), b = _mm256_unpackhi_epi64(x[0], x[1]);  // (x0 x1) of blocks 0,2 / 1,3
-  const V c = _mm256_unpacklo_epi64(x[2], x[3]), d = _mm256_unpackhi_epi64(x[2], x[3]);
-  _mm256_storeu_si256(reinterpret_cast<V*>(out), _mm256_permute2x128_si256(a, c, 0x20));
-  _mm256_storeu_si256(reinterpret_cast<V*>(out + 4), _mm256_permute2x128_si256(b, d, 0x20));
-  _mm256_storeu_si256(reinterpret_cast<V*>(out + 8), _mm256_permute2x128_si256(a, c, 0x31));
-  _mm256_storeu_si256(reinterpret_cast<V*>(out + 12), _mm256_permute2x128_si256(b, d, 0x31));
+  V xs[2][4];
+  philox_lanes<Avx2, 2>(path, substream, first_block, key0, key1, xs);
+  for (int s = 0; s < 2; ++s) {
+    const V* x = xs[s];
+    std::uint64_t* o = out + 16 * s;
+    // 4 x 4 transpose: lanes to blocks.
+    const V a = _mm256_unpacklo_epi64(x[0], x[1]), b = _mm256_unpackhi_epi64(x[0], x[1]);  // (x0 x1) of blocks 0,2 / 1,3
+    const V c = _mm256_unpacklo_epi64(x[2], x[3]), d = _mm256_unpackhi_epi64(x[2], x[3]);
+    _mm256_storeu_si256(reinterpret_cast<V*>(o), _mm256_permute2x128_si256(a, c, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<V*>(o + 4), _mm256_permute2x128_si256(b, d, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<V*>(o + 8), _mm256_permute2x128_si256(a, c, 0x31));
+    _mm256_storeu_si256(reinterpret_cast<V*>(o + 12), _mm256_permute2x128_si256(b, d, 0x31));
+  }
 }
 
 }  // namespace
 
 void philox_avx2(std::uint64_t path, std::uint64_t substream, std::uint64_t first_block, std::uint64_t key0,
                  std::uint64_t key1, std::uint64_t* out) {
-  philox4(path, substream, first_block, key0, key1, out);
-  philox4(path, substream, first_block + 4, key0, key1, out + 16);
+  static_assert(kPhiloxBlocks == 16, "two calls of 8 blocks");
+  philox8(path, substream, first_block, key0, key1, out);
+  philox8(path, substream, first_block + 8, key0, key1, out + 32);
 }
 
-void jumps_avx2(const std::uint64_t* words, const JumpLaw& law, JumpBatch& out) {
+void jumps_avx2(const std::uint64_t* words, int n, const JumpLaw& law, JumpBatch& out) {
   // u[2 i] = high, u[2 i + 1] = low half of word i as uniforms.
   alignas(32) double u[3 * kJumpBatch];
   const V mask = _mm256_set1_epi64x(0xffffffff);
-  for (int i = 0; i < 3 * kJumpBatch / 2; i += 4) {
+  for (int i = 0; i < 3 * n / 2; i += 4) {
     const V w = _mm256_loadu_si256(reinterpret_cast<const V*>(words + i));
     const __m256d hi = uniform<Avx2>(_mm256_srli_epi64(w, 32)), lo = uniform<Avx2>(_mm256_and_si256(w, mask));
     const __m256d a = _mm256_unpacklo_pd(hi, lo), b = _mm256_unpackhi_pd(hi, lo);  // words 0,2 / 1,3
@@ -75,7 +81,7 @@ void jumps_avx2(const std::uint64_t* words, const JumpLaw& law, JumpBatch& out) 
   }
   const __m128i stride3 = _mm_setr_epi32(0, 3, 6, 9);
   const JumpConstants<Avx2> c(law);
-  for (int b = 0; b < kJumpBatch; b += 4) {
+  for (int b = 0; b < n; b += 4) {
     const double* ub = u + 3 * b;
     const __m256d u0 = _mm256_i32gather_pd(ub, stride3, 8), w = _mm256_i32gather_pd(ub + 1, stride3, 8);
     const __m256d u2 = _mm256_i32gather_pd(ub + 2, stride3, 8);

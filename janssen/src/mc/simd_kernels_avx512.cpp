@@ -38,6 +38,7 @@ struct Avx512 {
   static D log(D a) { return Sleef_finz_logd8_u10avx512f(a); }
   static D exp(D a) { return Sleef_finz_expd8_u10avx512f(a); }
   static D expm1(D a) { return Sleef_finz_expm1d8_u10avx512f(a); }
+  static bool all_above(D a, double t) { return _mm512_cmp_pd_mask(a, _mm512_set1_pd(t), _CMP_GT_OQ) == 0xff; }
 };
 
 // Lanes j of u[3 j + c], j = 0..7, from u[0..23] in v0, v1, v2: lanes below 16 - c from (v0, v1),
@@ -53,37 +54,42 @@ inline __m512d stride3(__m512d v0, __m512d v1, __m512d v2, int c) {
 
 }  // namespace
 
-// Philox4x64-10 of 8 blocks in the lanes; out[4 i + k] = word k of block first_block + i.
+// Philox4x64-10 of 16 blocks, two sets of 8 in the lanes; out[4 i + k] = word k of block first_block + i.
 void philox_avx512(std::uint64_t path, std::uint64_t substream, std::uint64_t first_block, std::uint64_t key0,
                    std::uint64_t key1, std::uint64_t* out) {
-  V x[4];
-  philox_lanes<Avx512>(path, substream, first_block, key0, key1, x);
-  // Lanes to blocks, out[4 i + k] = x_k[i]: a, b, c, d hold (x0 x1) and (x2 x3) of even and odd
-  // blocks in their 128-bit lanes; output vector m = blocks 2m, 2m + 1.
-  const V a = _mm512_unpacklo_epi64(x[0], x[1]), b = _mm512_unpackhi_epi64(x[0], x[1]);
-  const V c = _mm512_unpacklo_epi64(x[2], x[3]), d = _mm512_unpackhi_epi64(x[2], x[3]);
-  const V low = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), high = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
-  const V ac_lo = _mm512_permutex2var_epi64(a, low, c), bd_lo = _mm512_permutex2var_epi64(b, low, d);
-  const V ac_hi = _mm512_permutex2var_epi64(a, high, c), bd_hi = _mm512_permutex2var_epi64(b, high, d);
-  _mm512_storeu_si512(out, _mm512_shuffle_i64x2(ac_lo, bd_lo, _MM_SHUFFLE(1, 0, 1, 0)));
-  _mm512_storeu_si512(out + 8, _mm512_shuffle_i64x2(ac_lo, bd_lo, _MM_SHUFFLE(3, 2, 3, 2)));
-  _mm512_storeu_si512(out + 16, _mm512_shuffle_i64x2(ac_hi, bd_hi, _MM_SHUFFLE(1, 0, 1, 0)));
-  _mm512_storeu_si512(out + 24, _mm512_shuffle_i64x2(ac_hi, bd_hi, _MM_SHUFFLE(3, 2, 3, 2)));
+  static_assert(kPhiloxBlocks == 16, "two sets of 8 lanes");
+  V xs[2][4];
+  philox_lanes<Avx512, 2>(path, substream, first_block, key0, key1, xs);
+  for (int s = 0; s < 2; ++s) {
+    const V* x = xs[s];
+    std::uint64_t* o = out + 32 * s;
+    // Lanes to blocks, o[4 i + k] = x_k[i]: a, b, c, d hold (x0 x1) and (x2 x3) of even and odd
+    // blocks in their 128-bit lanes; output vector m = blocks 2m, 2m + 1.
+    const V a = _mm512_unpacklo_epi64(x[0], x[1]), b = _mm512_unpackhi_epi64(x[0], x[1]);
+    const V c = _mm512_unpacklo_epi64(x[2], x[3]), d = _mm512_unpackhi_epi64(x[2], x[3]);
+    const V low = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), high = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const V ac_lo = _mm512_permutex2var_epi64(a, low, c), bd_lo = _mm512_permutex2var_epi64(b, low, d);
+    const V ac_hi = _mm512_permutex2var_epi64(a, high, c), bd_hi = _mm512_permutex2var_epi64(b, high, d);
+    _mm512_storeu_si512(o, _mm512_shuffle_i64x2(ac_lo, bd_lo, _MM_SHUFFLE(1, 0, 1, 0)));
+    _mm512_storeu_si512(o + 8, _mm512_shuffle_i64x2(ac_lo, bd_lo, _MM_SHUFFLE(3, 2, 3, 2)));
+    _mm512_storeu_si512(o + 16, _mm512_shuffle_i64x2(ac_hi, bd_hi, _MM_SHUFFLE(1, 0, 1, 0)));
+    _mm512_storeu_si512(o + 24, _mm512_shuffle_i64x2(ac_hi, bd_hi, _MM_SHUFFLE(3, 2, 3, 2)));
+  }
 }
 
-void jumps_avx512(const std::uint64_t* words, const JumpLaw& law, JumpBatch& out) {
+void jumps_avx512(const std::uint64_t* words, int n, const JumpLaw& law, JumpBatch& out) {
   // u[2 i] = high, u[2 i + 1] = low half of word i as uniforms.
   alignas(64) double u[3 * kJumpBatch];
   const V mask = _mm512_set1_epi64(0xffffffff);
   const V first = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), second = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
-  for (int i = 0; i < 3 * kJumpBatch / 2; i += 8) {
+  for (int i = 0; i < 3 * n / 2; i += 8) {
     const V w = _mm512_loadu_si512(words + i);
     const __m512d hi = uniform<Avx512>(_mm512_srli_epi64(w, 32)), lo = uniform<Avx512>(_mm512_and_si512(w, mask));
     _mm512_store_pd(u + 2 * i, _mm512_permutex2var_pd(hi, first, lo));
     _mm512_store_pd(u + 2 * i + 8, _mm512_permutex2var_pd(hi, second, lo));
   }
   const JumpConstants<Avx512> c(law);
-  for (int b = 0; b < kJumpBatch; b += 8) {
+  for (int b = 0; b < n; b += 8) {
     const double* ub = u + 3 * b;
     const __m512d v0 = _mm512_load_pd(ub), v1 = _mm512_load_pd(ub + 8), v2 = _mm512_load_pd(ub + 16);
     jumps_lanes<Avx512>(stride3(v0, v1, v2, 0), stride3(v0, v1, v2, 1), stride3(v0, v1, v2, 2), law, c, b, out);

@@ -34,37 +34,48 @@ inline typename O::D uniform(typename O::V h) {
   return O::mul_pd(O::add_pd(d, O::set1_pd(0.5)), O::set1_pd(0x1.0p-32));
 }
 
-// Philox4x64-10 (Salmon et al. 2011; multipliers and Weyl constants as Random123's) of O::kLanes
-// blocks: lane i of x[k] = word k of block first_block + i, counter (path, substream, block, 0).
-template <class O>
+// Philox4x64-10 (Salmon et al. 2011; multipliers and Weyl constants as Random123's) of NS O::kLanes
+// blocks, NS independent sets interleaved round by round (the rounds are a latency chain): lane i of
+// x[s][k] = word k of block first_block + s kLanes + i, counter (path, substream, block, 0).
+template <class O, int NS>
 inline void philox_lanes(std::uint64_t path, std::uint64_t substream, std::uint64_t first_block, std::uint64_t key0,
-                         std::uint64_t key1, typename O::V x[4]) {
+                         std::uint64_t key1, typename O::V x[NS][4]) {
   using V = typename O::V;
   constexpr std::uint64_t kM0 = 0xD2E7470EE14C6C93ULL, kM1 = 0xCA5A826395121157ULL;
   constexpr std::uint64_t kW0 = 0x9E3779B97F4A7C15ULL, kW1 = 0xBB67AE8584CAA73BULL;
   const V m0_lo = O::set1(kM0 & 0xffffffff), m0_hi = O::set1(kM0 >> 32);
   const V m1_lo = O::set1(kM1 & 0xffffffff), m1_hi = O::set1(kM1 >> 32);
-  V x0 = O::set1(path), x1 = O::set1(substream), x2 = O::add(O::set1(first_block), O::iota()), x3 = O::zero();
+  V x0[NS], x1[NS], x2[NS], x3[NS];
+  for (int s = 0; s < NS; ++s) {
+    x0[s] = O::set1(path);
+    x1[s] = O::set1(substream);
+    x2[s] = O::add(O::set1(first_block + static_cast<std::uint64_t>(s * O::kLanes)), O::iota());
+    x3[s] = O::zero();
+  }
   std::uint64_t k0 = key0, k1 = key1;
   for (int r = 0; r < 10; ++r) {
     if (r > 0) {
       k0 += kW0;
       k1 += kW1;
     }
-    V hi0, hi1;
-    const V lo0 = mulhilo<O>(m0_lo, m0_hi, x0, hi0);
-    const V lo1 = mulhilo<O>(m1_lo, m1_hi, x2, hi1);
-    const V y0 = O::xor_(O::xor_(hi1, x1), O::set1(k0));
-    const V y2 = O::xor_(O::xor_(hi0, x3), O::set1(k1));
-    x0 = y0;
-    x1 = lo1;
-    x2 = y2;
-    x3 = lo0;
+    for (int s = 0; s < NS; ++s) {
+      V hi0, hi1;
+      const V lo0 = mulhilo<O>(m0_lo, m0_hi, x0[s], hi0);
+      const V lo1 = mulhilo<O>(m1_lo, m1_hi, x2[s], hi1);
+      const V y0 = O::xor_(O::xor_(hi1, x1[s]), O::set1(k0));
+      const V y2 = O::xor_(O::xor_(hi0, x3[s]), O::set1(k1));
+      x0[s] = y0;
+      x1[s] = lo1;
+      x2[s] = y2;
+      x3[s] = lo0;
+    }
   }
-  x[0] = x0;
-  x[1] = x1;
-  x[2] = x2;
-  x[3] = x3;
+  for (int s = 0; s < NS; ++s) {
+    x[s][0] = x0[s];
+    x[s][1] = x1[s];
+    x[s][2] = x2[s];
+    x[s][3] = x3[s];
+  }
 }
 
 // The law's constants in double lanes.
@@ -79,6 +90,23 @@ struct JumpConstants {
         minus_inv_drift(O::set1_pd(-1 / law.drift)) {}
 };
 
+// expm1(x) for x <= 0: when every lane has x > -2^-5 (at the paper point drift x spacing is about
+// -4e-4), the Taylor polynomial to x^8 by Horner (relative remainder below |x|^8 / 9! < 2^-40 / 362880
+// = 2.5e-18, so the rounding of the nine steps decides: about 1 ulp); else SLEEF's expm1 for the vector.
+template <class O>
+inline typename O::D expm1_small(typename O::D x) {
+  using D = typename O::D;
+  if (!O::all_above(x, -0x1.0p-5)) return O::expm1(x);
+  D p = O::add_pd(O::set1_pd(1.0 / 5040), O::mul_pd(x, O::set1_pd(1.0 / 40320)));
+  p = O::add_pd(O::set1_pd(1.0 / 720), O::mul_pd(x, p));
+  p = O::add_pd(O::set1_pd(1.0 / 120), O::mul_pd(x, p));
+  p = O::add_pd(O::set1_pd(1.0 / 24), O::mul_pd(x, p));
+  p = O::add_pd(O::set1_pd(1.0 / 6), O::mul_pd(x, p));
+  p = O::add_pd(O::set1_pd(0.5), O::mul_pd(x, p));
+  p = O::add_pd(O::set1_pd(1.0), O::mul_pd(x, p));
+  return O::mul_pd(x, p);
+}
+
 // Jumps b .. b + kLanes - 1 from their uniforms (U0, W, U2) (the formulas of JumpKernel).
 template <class O>
 inline void jumps_lanes(typename O::D u0, typename O::D w, typename O::D u2, const JumpLaw& law,
@@ -92,7 +120,7 @@ inline void jumps_lanes(typename O::D u0, typename O::D w, typename O::D u2, con
   O::storeu_pd(out.keep + b, keep);
   if (!law.steps) return;
   if (law.drift > 0) {
-    const D em1 = O::expm1(O::mul_pd(c.minus_drift, spacing));
+    const D em1 = expm1_small<O>(O::mul_pd(c.minus_drift, spacing));
     O::storeu_pd(out.A + b, O::mul_pd(O::add_pd(O::set1_pd(1.0), em1), keep));
     O::storeu_pd(out.B + b, O::mul_pd(O::mul_pd(em1, c.minus_inv_drift), keep));
   } else {

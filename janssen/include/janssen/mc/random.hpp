@@ -3,7 +3,7 @@
 //
 // A RandomStream is keyed by (seed, stream id) and its counter holds (path index, substream,
 // block number): the numbers drawn for one path depend on nothing else, so results do not depend
-// on threads or scheduling. Each Philox block gives four 64-bit words; eight blocks at a time are
+// on threads or scheduling. Each Philox block gives four 64-bit words; sixteen blocks at a time are
 // buffered here (computed by the CPU's SIMD kernel, the same words on every CPU) and refilled by a
 // non-inline call, so the public header does not need Random123.
 #include <array>
@@ -34,7 +34,7 @@ class RandomStream {
   std::uint64_t blocks_drawn() const { return block_; }  // Philox blocks computed so far
 
  private:
-  static constexpr int kBuffer = 32;  // words: 8 blocks
+  static constexpr int kBuffer = 64;  // words: 16 blocks
   void refill();
   std::array<std::uint64_t, 2> key_;
   std::uint64_t path_, substream_, block_ = 0;
