@@ -221,26 +221,32 @@ BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& 
     r.log_value[wall_q[i]] = std::log(wall_v[i]);
     r.se_log[wall_q[i]] = wall_se[i];
   }
+  bool runaway = false;
   try {
     const JanssenFit fit = fit_janssen(silo.sections, options.fit);
-    if (!runaway_reason(fit, silo.sections).empty()) {
-      // alpha unbounded: log alpha* = +inf; mu_m, kappa, lambda fall with alpha (friction.hpp).
-      const double inf = std::numeric_limits<double>::infinity();
-      for (int q : {2, 4, 5, 7}) {
-        r.ok[q] = true;
-        r.log_value[q] = q == 4 ? inf : -inf;
-        r.se_log[q] = 1;
-      }
-      return r;
-    }
+    runaway = !runaway_reason(fit, silo.sections).empty();
+    // A runaway fit enters with its own alpha* and joint-jackknife se like any other replicate
+    // (docs/estimation.md, "Runaway replicates").
     const Joint J = joint_estimate(pl, fit, silo.sections, options);
+    for (int q = 0; q < kQuantities; ++q)
+      if (!(J.value[q] > 0) || !std::isfinite(J.value[q]) || !std::isfinite(J.se_log[q]))
+        throw std::domain_error("replicate: a quantity or its se is not finite");
     for (int q = 0; q < kQuantities; ++q) {
       r.ok[q] = true;
       r.log_value[q] = std::log(J.value[q]);
       r.se_log[q] = J.se_log[q];
     }
   } catch (const std::exception&) {
-    // fit or mu_m failed: alpha and the derived quantities left out
+    if (runaway) {
+      // no finite alpha* or se: log alpha* = +inf; mu_m, kappa, lambda fall with alpha (friction.hpp).
+      const double inf = std::numeric_limits<double>::infinity();
+      for (int q : {2, 4, 5, 7}) {
+        r.ok[q] = true;
+        r.log_value[q] = q == 4 ? inf : -inf;
+        r.se_log[q] = 1;
+      }
+    }
+    // otherwise the fit or mu_m failed: alpha and the derived quantities left out
   }
   return r;
 }

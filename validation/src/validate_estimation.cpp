@@ -61,7 +61,8 @@ std::vector<double> true_values(const SyntheticSiloOptions& t) {
   return {t.kappa_K, t.I_K, t.mu_m, t.mu_I, 1 / p.P1(), p.kappa(), p.intensity(), p.lambda()};
 }
 
-Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t seed, const Options& base) {
+Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t seed, const Options& base,
+              std::FILE* dump = nullptr, const char* set_name = "e1.21") {
   Cell c;
   c.truth = true_values(truth);
   c.values.assign(8, {});
@@ -91,6 +92,9 @@ Cell run_cell(const SyntheticSiloOptions& truth, int replicates, std::uint64_t s
       c.covered[q] += e[q].lower <= c.truth[q] && c.truth[q] <= e[q].upper;
       c.below[q] += c.truth[q] < e[q].lower;
       c.above[q] += c.truth[q] > e[q].upper;
+      if (dump)
+        std::fprintf(dump, "%s,%g,%d,%s,%.17g,%.17g,%.17g,%.17g,%.17g\n", set_name, truth.depth, r, kNames[q], c.truth[q],
+                     e[q].value, e[q].se, e[q].lower, e[q].upper);
     }
   }
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -139,7 +143,7 @@ void print_cell(const Cell& c, int n) {
 }
 
 int table_mode(const std::string& sets_text, const std::string& depths_text, int replicates, std::uint64_t seed,
-               const Options& options) {
+               const Options& options, std::FILE* dump) {
   std::vector<double> depths;
   for (const std::string& d : split(depths_text.empty() ? "5,10,20" : depths_text)) depths.push_back(std::stod(d));
   std::vector<const ParameterSet*> sets;
@@ -164,7 +168,7 @@ int table_mode(const std::string& sets_text, const std::string& depths_text, int
       truth.mu_m = ps->mu_m;
       truth.mu_I = ps->mu_I;
       truth.depth = depth;
-      const Cell c = run_cell(truth, replicates, seed, options);
+      const Cell c = run_cell(truth, replicates, seed, options, dump, ps->name);
       const int n = c.replicates - c.failures;
       std::printf("\nset %s (kappa_K %g, I_K %g, mu_m %g, mu_I %g), depth %g R: %d silos, %d failed, %.1f s\n", ps->name,
                   ps->kappa_K, ps->I_K, ps->mu_m, ps->mu_I, depth, c.replicates, c.failures, c.seconds);
@@ -252,7 +256,19 @@ int main(int argc, char** argv) {
   app.add_option("--sets", sets_text,
                  "coverage-table mode: comma list of parameter sets e1.21, e2.25, e3.00, e4.00 (the paper's Tables 2-3)");
   app.add_option("--depths", depths_text, "coverage-table mode: comma list of fill depths in units of R (default 5,10,20)");
+  std::string dump_path;
+  app.add_option("--dump", dump_path,
+                 "write one CSV line per silo and quantity (set, depth, replicate, quantity, truth, value, se, lower, upper)");
   CLI11_PARSE(app, argc, argv);
+  std::FILE* dump = nullptr;
+  if (!dump_path.empty()) {
+    dump = std::fopen(dump_path.c_str(), "w");
+    if (!dump) {
+      std::fprintf(stderr, "validate_estimation: --dump %s: cannot open the file for writing\n", dump_path.c_str());
+      return 2;
+    }
+    std::fprintf(dump, "set,depth,replicate,quantity,truth,value,se,lower,upper\n");
+  }
   if (quick && app.count("--replicates") == 0) replicates = 100;
   if (quick && app.count("--interval-samples") == 0) interval_samples = 39;  // order statistics 1 and 39: 2.5% tails
   if (quick && app.count("--depth") == 0) depth = 5;  // shallow, where the interval method matters (and cheap)
@@ -282,9 +298,9 @@ int main(int argc, char** argv) {
   options.intervals.method = interval_method == "jackknife" ? IntervalMethod::jackknife : IntervalMethod::bootstrap_t;
   options.intervals.bootstrap_samples = interval_samples;
   options.intervals.seed = interval_seed;
-  if (!sets_text.empty()) return table_mode(sets_text, depths_text, replicates, seed, options);
+  if (!sets_text.empty()) return table_mode(sets_text, depths_text, replicates, seed, options, dump);
 
-  const Cell c = run_cell(truth, replicates, seed, options);
+  const Cell c = run_cell(truth, replicates, seed, options, dump);
   const int n = replicates - c.failures;
   std::printf("validate_estimation: %d synthetic silos (depth %g R, cell %g, sections every %g), seeds %llu..%llu, %.1f s\n",
               replicates, depth, truth.cell, truth.section_spacing, static_cast<unsigned long long>(seed),
