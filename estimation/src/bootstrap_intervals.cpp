@@ -38,6 +38,13 @@ std::uint64_t bootstrap_seed(std::uint64_t seed, int b) {
   return z ^ (z >> 31);
 }
 
+std::array<double, 2> bootstrap_t_interval(double value, double se_log, double t_lo, double t_hi) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double lower = t_hi == inf ? 0.0 : value * std::exp(-t_hi * se_log);
+  const double upper = t_lo == -inf ? inf : value * std::exp(-t_lo * se_log);
+  return {lower, upper};
+}
+
 BootstrapTResult bootstrap_t(const SyntheticSiloOptions& silo, int samples, std::uint64_t seed,
                              const std::array<double, kQuantities>& log_value,
                              const std::function<BootstrapReplicate(const SyntheticSilo&)>& replicate) {

@@ -285,8 +285,9 @@ void parameters(Summary& s, const CrossSections& sections, const Options& option
     const BootstrapTResult b = bootstrap_t(silo, options.intervals.bootstrap_samples, options.intervals.seed, logv,
                                            [&rep](const SyntheticSilo& x) { return replicate_estimate(x, rep); });
     for (int q = 0; q < kQuantities; ++q) {
-      out[q]->lower = J.value[q] * std::exp(-b.t_hi[q] * J.se_log[q]);
-      out[q]->upper = J.value[q] * std::exp(-b.t_lo[q] * J.se_log[q]);
+      const std::array<double, 2> ends = bootstrap_t_interval(J.value[q], J.se_log[q], b.t_lo[q], b.t_hi[q]);
+      out[q]->lower = ends[0];
+      out[q]->upper = ends[1];
     }
     s.interval_method = IntervalMethod::bootstrap_t;
     s.interval_bootstrap_samples = b.samples;

@@ -179,3 +179,58 @@ TEST_CASE("estimate: when no bootstrap silo can be drawn the jackknife intervals
   REQUIRE(s.notes.size() == 1);
   CHECK_THAT(s.notes[0], Catch::Contains("interval bootstrap") && Catch::Contains("jackknife"));
 }
+
+TEST_CASE("bootstrap_t_interval maps the t* order statistics back on the log scale", "[estimation][bootstrap]") {
+  // value 2, se of log 0.8, t* order statistics -2.5 and 1.5: [2 exp(-1.2), 2 exp(2.0)].
+  const std::array<double, 2> a = bootstrap_t_interval(2.0, 0.8, -2.5, 1.5);
+  CHECK(a[0] == Approx(2 * std::exp(-1.2)).epsilon(1e-14));
+  CHECK(a[1] == Approx(2 * std::exp(2.0)).epsilon(1e-14));
+  // Symmetric t*: geometric symmetry (lower x upper = value^2), positive although t se > 1, so the
+  // linear scale's value -/+ t se (lower end 1 - 1.6 < 0) would fail both checks.
+  const std::array<double, 2> s = bootstrap_t_interval(1.0, 0.8, -2.0, 2.0);
+  CHECK(s[0] > 0);
+  CHECK(s[0] * s[1] == Approx(1.0).epsilon(1e-14));
+  CHECK(s[1] - 1.0 > 1.0 - s[0]);
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::array<double, 2> u = bootstrap_t_interval(1.0, 0.0, -inf, inf);  // no order statistic
+  CHECK(u[0] == 0);
+  CHECK(u[1] == inf);
+}
+
+TEST_CASE("estimate: at 5 R every bootstrap-t interval is positive and brackets the estimate; runaway replicates "
+          "keep alpha's lower end above 0",
+          "[estimation][bootstrap]") {
+  SyntheticSiloOptions t;  // the paper's e = 4.00 values at depth 5 R (a cell of the coverage table)
+  t.kappa_K = 0.86;
+  t.I_K = 0.71;
+  t.mu_m = 0.521;
+  t.mu_I = 0.625;
+  t.depth = 5;
+  t.seed = 20260613;
+  const SyntheticSilo silo = synthetic_silo(t);
+  const Summary s = estimate(silo.wall, silo.sections, fast_options(39));
+  INFO(s.message);
+  REQUIRE(s.have_parameters);
+  REQUIRE(s.interval_method == IntervalMethod::bootstrap_t);
+  int wide = 0;
+  for (const Estimate& e : {s.kappa_K, s.I_K, s.mu_m, s.mu_I, s.alpha, s.kappa, s.intensity, s.lambda}) {
+    CHECK(e.lower > 0);
+    CHECK(e.lower < e.value);
+    CHECK(e.upper > e.value);
+    CHECK(std::isfinite(e.upper));
+    if (e.se > 0.5 * e.value) {
+      // a linear-scale end value - t se would be below 0.5 value or negative for t > 1; the log
+      // scale keeps value / lower = exp(t se / value) finite and > 1
+      ++wide;
+      CHECK(e.lower > 0);
+    }
+  }
+  CHECK(wide >= 1);
+  // At this depth (fit over 0-3 R against alpha = 2.9) replicate fits run away; entering them as
+  // alpha* = +inf made t*_(39) infinite and alpha's lower end 0 here (and in 142 of the 394 silos of
+  // this cell at B = 79, docs/estimation.md). With their own alpha* and se the end is > 0.
+  CHECK(s.alpha.lower > 0);
+  CHECK(std::isfinite(s.mu_m.upper));
+  CHECK(std::isfinite(s.kappa.upper));
+  CHECK(std::isfinite(s.lambda.upper));
+}

@@ -9,10 +9,12 @@
 // statistics k and B + 1 - k of the t*_q, k = floor(0.025 (B + 1)) (Efron & Tibshirani 1993, ch. 12;
 // Davison & Hinkley 1997, sec. 5.2). It carries the skew and bias of the estimators and the few
 // degrees of freedom of a jackknife with few blocks into the interval, which a symmetric
-// t_{B-1} interval does not. A replicate whose fit runs away (alpha unbounded, procedure.hpp)
-// enters with log alpha* = +inf and log mu_m*, log kappa*, log lambda* = -inf (these fall with
-// alpha); a replicate whose plateau fails, or a quantity whose se* is not finite and > 0, is left
-// out of that quantity's t* (counted in `used`).
+// t_{B-1} interval does not. All eight quantities are positive and use the log scale (the
+// measured alternatives are in docs/estimation.md). A replicate whose fit runs away (alpha beyond
+// 10 x the fitted depth, procedure.hpp) enters with its own alpha* and joint-jackknife se like any
+// other; only when those are not finite does it enter with log alpha* = +inf and log mu_m*,
+// log kappa*, log lambda* = -inf (these fall with alpha). A replicate whose plateau fails, or a
+// quantity whose se* is not finite and > 0, is left out of that quantity's t* (counted in `used`).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -46,6 +48,13 @@ SyntheticSiloOptions bootstrap_silo_options(const CrossSections& sections, doubl
 // Seed of replicate b: splitmix64 of seed + (b + 1) x 0x9E3779B97F4A7C15 (well mixed, so replicate
 // silos share no stream with silos seeded by small consecutive integers).
 std::uint64_t bootstrap_seed(std::uint64_t seed, int b);
+
+// The 95% interval of a positive quantity with estimate `value` and se `se_log` of log value from
+// the t* order statistics, on the log scale: [value exp(-t_hi se_log), value exp(-t_lo se_log)]
+// (t_hi = +inf: lower end 0; t_lo = -inf: upper end +inf). Both ends are > 0 for finite t*, and
+// upper / value = exp(-t_lo se_log), value / lower = exp(t_hi se_log): symmetric t* give
+// lower x upper = value^2, not value - lower = upper - value.
+std::array<double, 2> bootstrap_t_interval(double value, double se_log, double t_lo, double t_hi);
 
 // Draws `samples` silos (silo.seed = bootstrap_seed(seed, b)), runs `replicate` on each and returns
 // the t* order statistics around `log_value` (the data's estimates). samples >= 19.
