@@ -3,8 +3,9 @@
 // the derived kappa, I, lambda it prints the bias, the spread of the estimates against the mean
 // reported standard error (and sqrt(mean se^2) / sd), the rms z-score (estimate - truth) / se, the
 // coverage of the reported 95% intervals and the share of misses on each side (truth below the
-// lower / above the upper end). Intervals: --interval-method bootstrap (the procedure's default,
-// bootstrap-t with --interval-samples silos, seed --interval-seed + replicate) or jackknife.
+// lower / above the upper end; --dump writes every silo's estimates and intervals as CSV).
+// Intervals: --interval-method bootstrap (the procedure's default, bootstrap-t with
+// --interval-samples silos, seed --interval-seed + replicate) or jackknife.
 //  - single-cell mode (default): the paper's e = 1.21 values at --depth; exit status 1 when a
 //    coverage of the five estimated parameters leaves 95% +- tolerance (default 3 points; in --quick
 //    mode, 100 replicates at depth 5 R with B = 39, 8 points: 3.7 binomial standard errors);
@@ -298,7 +299,11 @@ int main(int argc, char** argv) {
   options.intervals.method = interval_method == "jackknife" ? IntervalMethod::jackknife : IntervalMethod::bootstrap_t;
   options.intervals.bootstrap_samples = interval_samples;
   options.intervals.seed = interval_seed;
-  if (!sets_text.empty()) return table_mode(sets_text, depths_text, replicates, seed, options, dump);
+  if (!sets_text.empty()) {
+    const int status = table_mode(sets_text, depths_text, replicates, seed, options, dump);
+    if (dump) std::fclose(dump);
+    return status;
+  }
 
   const Cell c = run_cell(truth, replicates, seed, options, dump);
   const int n = replicates - c.failures;
@@ -313,5 +318,6 @@ int main(int argc, char** argv) {
   for (int q = 0; q < 5; ++q) ok = ok && std::abs(row_of(c, q).coverage - 0.95) <= tolerance;
   std::printf("coverage required: 95%% +- %.1f points for kappa_K, I_K, mu_m, mu_I, alpha: %s\n", 100 * tolerance,
               ok ? "PASS" : "FAIL");
+  if (dump) std::fclose(dump);
   return ok ? 0 : 1;
 }
