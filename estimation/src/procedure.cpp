@@ -226,7 +226,8 @@ BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& 
     const JanssenFit fit = fit_janssen(silo.sections, options.fit);
     runaway = !runaway_reason(fit, silo.sections).empty();
     // A runaway fit enters with its own alpha* and joint-jackknife se like any other replicate
-    // (docs/estimation.md, "Runaway replicates").
+    // (docs/estimation.md, "Runaway replicates"). A value or se that is not finite leaves out
+    // alpha and the derived quantities (a runaway replicate then enters as alpha* = +inf).
     const Joint J = joint_estimate(pl, fit, silo.sections, options);
     for (int q = 0; q < kQuantities; ++q)
       if (!(J.value[q] > 0) || !std::isfinite(J.value[q]) || !std::isfinite(J.se_log[q]))
