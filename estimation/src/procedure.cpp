@@ -221,26 +221,33 @@ BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& 
     r.log_value[wall_q[i]] = std::log(wall_v[i]);
     r.se_log[wall_q[i]] = wall_se[i];
   }
+  bool runaway = false;
   try {
     const JanssenFit fit = fit_janssen(silo.sections, options.fit);
-    if (!runaway_reason(fit, silo.sections).empty()) {
-      // alpha unbounded: log alpha* = +inf; mu_m, kappa, lambda fall with alpha (friction.hpp).
-      const double inf = std::numeric_limits<double>::infinity();
-      for (int q : {2, 4, 5, 7}) {
-        r.ok[q] = true;
-        r.log_value[q] = q == 4 ? inf : -inf;
-        r.se_log[q] = 1;
-      }
-      return r;
-    }
+    runaway = !runaway_reason(fit, silo.sections).empty();
+    // A runaway fit enters with its own alpha* and joint-jackknife se like any other replicate
+    // (docs/estimation.md, "Runaway replicates"). A value or se that is not finite leaves out
+    // alpha and the derived quantities (a runaway replicate then enters as alpha* = +inf).
     const Joint J = joint_estimate(pl, fit, silo.sections, options);
+    for (int q = 0; q < kQuantities; ++q)
+      if (!(J.value[q] > 0) || !std::isfinite(J.value[q]) || !std::isfinite(J.se_log[q]))
+        throw std::domain_error("replicate: a quantity or its se is not finite");
     for (int q = 0; q < kQuantities; ++q) {
       r.ok[q] = true;
       r.log_value[q] = std::log(J.value[q]);
       r.se_log[q] = J.se_log[q];
     }
   } catch (const std::exception&) {
-    // fit or mu_m failed: alpha and the derived quantities left out
+    if (runaway) {
+      // no finite alpha* or se: log alpha* = +inf; mu_m, kappa, lambda fall with alpha (friction.hpp).
+      const double inf = std::numeric_limits<double>::infinity();
+      for (int q : {2, 4, 5, 7}) {
+        r.ok[q] = true;
+        r.log_value[q] = q == 4 ? inf : -inf;
+        r.se_log[q] = 1;
+      }
+    }
+    // otherwise the fit or mu_m failed: alpha and the derived quantities left out
   }
   return r;
 }
@@ -279,8 +286,9 @@ void parameters(Summary& s, const CrossSections& sections, const Options& option
     const BootstrapTResult b = bootstrap_t(silo, options.intervals.bootstrap_samples, options.intervals.seed, logv,
                                            [&rep](const SyntheticSilo& x) { return replicate_estimate(x, rep); });
     for (int q = 0; q < kQuantities; ++q) {
-      out[q]->lower = J.value[q] * std::exp(-b.t_hi[q] * J.se_log[q]);
-      out[q]->upper = J.value[q] * std::exp(-b.t_lo[q] * J.se_log[q]);
+      const std::array<double, 2> ends = bootstrap_t_interval(J.value[q], J.se_log[q], b.t_lo[q], b.t_hi[q]);
+      out[q]->lower = ends[0];
+      out[q]->upper = ends[1];
     }
     s.interval_method = IntervalMethod::bootstrap_t;
     s.interval_bootstrap_samples = b.samples;
