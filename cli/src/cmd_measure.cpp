@@ -112,6 +112,7 @@ void write_heap_files(const std::filesystem::path& dir, const silo::HeapMeasurem
                       {"aspect_ratio", rec.fill.aspect},
                       {"release_mode", rec.fill.release_mode == silo::ReleaseMode::rain ? "rain" : "point"},
                       {"release_span_m", rec.fill.release_span},
+                      {"release_sources", rec.fill.release_sources},
                       {"total_weight_N", heap.total_weight},
                       {"floor_normal_N", heap.floor_normal},
                       {"balance_relative", heap.balance_relative},

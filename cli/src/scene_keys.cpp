@@ -159,6 +159,7 @@ std::vector<Key> fill_table() {
       choice<silo::ReleaseMode>("release", "mode", JANSSEN_SCENE_FIELD(fill.release_mode),
                                 {{"point", silo::ReleaseMode::point}, {"rain", silo::ReleaseMode::rain}}),
       number("release", "span", JANSSEN_SCENE_FIELD(fill.release_span), 0, inf, false, "a span >= 0 [m]"),
+      integer("release", "sources", JANSSEN_SCENE_FIELD(fill.release_sources), 1, 100000),
       choice<silo::DropTrigger>("trigger", "kind", JANSSEN_SCENE_FIELD(fill.trigger),
                               {{"mean_kinetic_energy", silo::DropTrigger::mean_kinetic_energy},
                                {"max_kinetic_energy", silo::DropTrigger::max_kinetic_energy},

@@ -38,6 +38,7 @@ void SiloFillOptions::validate() const {
   require(release_mode == ReleaseMode::point || release_mode == ReleaseMode::rain, "release_mode",
           double(int(release_mode)), "point (0) or rain (1)");
   require(nonneg(release_span), "release_span", release_span, "a finite value >= 0 [m]");
+  require(release_sources >= 1, "release_sources", double(release_sources), "at least 1");
   require(nonneg(release_speed), "release_speed", release_speed, "a finite value >= 0 [m/s]");
   require(nonneg(release_spin), "release_spin", release_spin, "a finite value >= 0 [rad/s]");
   require(pos(ke_per_particle), "ke_per_particle", ke_per_particle, "a finite value > 0 [J]");
@@ -61,13 +62,17 @@ void SiloFillOptions::validate() const {
   require(pos(sleep_ke), "sleep_ke", sleep_ke, "a finite value > 0 [J]");
   require(nonneg(sleep_force_ratio), "sleep_force_ratio", sleep_force_ratio, "a finite value >= 0 (0: no force test)");
   require(threads >= 1, "threads", double(threads), "at least 1");
-  // The drip must fit between the walls: the release point needs 2a of room.
+  // The drip must fit between the walls: the release point needs 2a of room, in each lane of 2R / K.
   const double a = std::sqrt(ab_product * aspect);
   require(2 * half_width > 2 * a * (1 + release_jitter), "half_width", half_width,
           "a silo wider than the particle's major axis 2a (1 + release_jitter)");
+  const double lane = 2 * half_width / double(std::max<std::uint64_t>(1, release_sources));
+  if (release_sources > 1)
+    require(lane > 2 * a * (1 + release_jitter), "release_sources", double(release_sources),
+            "lanes 2R / release_sources wider than the particle's major axis 2a (1 + release_jitter)");
   if (release_mode == ReleaseMode::rain)
-    require(release_span + 2 * a * (1 + release_jitter) < 2 * half_width, "release_span", release_span,
-            "a rain span that leaves 2a (1 + release_jitter) of room between the walls [m]");
+    require(release_span + 2 * a * (1 + release_jitter) < lane, "release_span", release_span,
+            "a rain span that leaves 2a (1 + release_jitter) of room in its lane, 2R / release_sources wide [m]");
 }
 
 double ellipse_half_height(double a, double b, double angle) {
@@ -188,25 +193,40 @@ struct SiloFill::Impl {
     prog.sleeping = sys.sleeping_count();
   }
 
+  // Highest point of the particles whose centre lies within 2a of x (the floor y = 0 when none).
+  double top_near(double x) const {
+    const md::Particles& p = sys.particles();
+    double t = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::abs(p.x[i] - x) < 2 * a) t = std::max(t, p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]));
+    return t;
+  }
+
+  // One release: a particle at each of the K sources (fewer when the count runs out).
   void drop() {
-    const double top = this->top();
-    using rng = r123::Philox4x64;
-    const rng::key_type key = {{opt.seed, md::streams::silo_drop}};
-    const rng::ctr_type c0 = {{prog.dropped, 0, 0, 0}}, c1 = {{prog.dropped, 1, 0, 0}};
-    rng gen;
-    const rng::ctr_type r0 = gen(c0, key), r1 = gen(c1, key);
-    md::ParticleSpec spec;
-    spec.a = a;
-    spec.b = b;
-    spec.x = opt.release_jitter * a * (2 * unit(r1[0]) - 1);
-    if (opt.release_mode == ReleaseMode::rain) spec.x += opt.release_span * (unit(r1[1]) - 0.5);
-    spec.y = top + opt.release_gap * a;
-    spec.vx = opt.release_speed * (2 * unit(r0[0]) - 1);
-    spec.vy = opt.release_speed * (2 * unit(r0[1]) - 1);
-    spec.omega = opt.release_spin * (2 * unit(r0[2]) - 1);
-    spec.angle = (opt.random_orientation && a != b) ? pi * unit(r0[3]) : 0.0;
-    last_index = sys.add_particle(spec);
-    ++prog.dropped;
+    const std::uint64_t k_sources = opt.release_sources;
+    const double global_top = k_sources == 1 ? top() : 0.0;
+    const double lane = 2 * opt.half_width / double(k_sources);
+    for (std::uint64_t k = 0; k < k_sources && prog.dropped < opt.particles; ++k) {
+      using rng = r123::Philox4x64;
+      const rng::key_type key = {{opt.seed, md::streams::silo_drop}};
+      const rng::ctr_type c0 = {{prog.dropped, 0, 0, 0}}, c1 = {{prog.dropped, 1, 0, 0}};
+      rng gen;
+      const rng::ctr_type r0 = gen(c0, key), r1 = gen(c1, key);
+      md::ParticleSpec spec;
+      spec.a = a;
+      spec.b = b;
+      spec.x = opt.release_jitter * a * (2 * unit(r1[0]) - 1);
+      if (k_sources > 1) spec.x += -opt.half_width + (double(k) + 0.5) * lane;
+      if (opt.release_mode == ReleaseMode::rain) spec.x += opt.release_span * (unit(r1[1]) - 0.5);
+      spec.y = (k_sources == 1 ? global_top : top_near(spec.x)) + opt.release_gap * a;
+      spec.vx = opt.release_speed * (2 * unit(r0[0]) - 1);
+      spec.vy = opt.release_speed * (2 * unit(r0[1]) - 1);
+      spec.omega = opt.release_spin * (2 * unit(r0[2]) - 1);
+      spec.angle = (opt.random_orientation && a != b) ? pi * unit(r0[3]) : 0.0;
+      last_index = sys.add_particle(spec);
+      ++prog.dropped;
+    }
     prog.last_drop_time = sys.time();
   }
 

@@ -195,6 +195,7 @@ const std::vector<Attr<SiloFillOptions>> fill_attrs = {
     {"sleep_force_ratio", &SiloFillOptions::sleep_force_ratio, true},
     {"release_mode", &SiloFillOptions::release_mode, true},
     {"release_span", &SiloFillOptions::release_span, true},
+    {"release_sources", &SiloFillOptions::release_sources, true},
     {"target_height", &SiloFillOptions::target_height, true}};
 const std::vector<Attr<md::Material>> material_attrs = {
     {"normal_stiffness", &md::Material::normal_stiffness},

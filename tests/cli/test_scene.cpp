@@ -168,7 +168,7 @@ TEST_CASE("scene: a bad --set names the key and the value, as a bad scene file d
 TEST_CASE("scene: every key of the option tables has a type, a constraint and a default that --set accepts",
           "[md]") {
   const auto keys = scene_keys();
-  CHECK(keys.size() == 67);
+  CHECK(keys.size() == 68);
   std::set<std::string> paths;
   const Scene d = parse_scene("", "d.toml", "d");
   for (const auto& k : keys) {

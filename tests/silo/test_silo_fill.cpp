@@ -230,3 +230,38 @@ TEST_CASE("silo fill: invalid options are rejected naming the field and value", 
   o.fill_time_step = 1e-4;  // above the engine's stability bound (contact time / 7)
   CHECK_THROWS_AS(SiloFill(o, Material{}, Options{}), std::invalid_argument);
 }
+
+TEST_CASE("silo fill: K release sources put K particles per release at the lane centres, each above its own column",
+          "[md][slow]") {
+  SiloFillOptions o = small_fill();
+  o.half_width = 0.09;  // 2R = 18 cm: three lanes of 6 cm, each wider than 2a = 3 cm
+  o.release_sources = 3;
+  o.particles = 40;     // 13 full releases and a last one of a single particle
+  SiloFill f(o, Material{}, Options{});
+  const Particles& p0 = f.system().particles();
+  REQUIRE(p0.size() == 3);
+  const double lane = 2 * o.half_width / 3;
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(p0.x[k] == Approx(-o.half_width + (double(k) + 0.5) * lane).epsilon(1e-15));
+    CHECK(p0.y[k] == Approx(o.release_gap * f.a()).epsilon(1e-15));  // an empty floor under each source
+  }
+  // Each particle has its own release draw (counter = particle index): the three differ.
+  CHECK(p0.vx[0] != p0.vx[1]);
+  CHECK(p0.vx[1] != p0.vx[2]);
+  REQUIRE(f.run());
+  const FillProgress& pr = f.progress();
+  CHECK(pr.dropped == 40);
+  CHECK(f.system().size() == 40);
+  CHECK(pr.relaxed);
+  // Static balance of the relaxed filling: wall shear plus floor load equal the weight to 1e-3, as for
+  // the single source; every particle inside the silo.
+  const Measurement m = measure(make_snapshot(f.system()));
+  CHECK(std::abs(m.balance_relative) < 1e-3);
+  const Particles& q = f.system().particles();
+  for (std::size_t i = 0; i < q.size(); ++i) CHECK(std::abs(q.x[i]) < o.half_width);
+  // Lanes too narrow for the particle are refused, naming the field and value.
+  o.release_sources = 7;  // lanes of 2.57 cm < 2a = 3 cm
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("release_sources = 7"));
+  o.release_sources = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("release_sources = 0"));
+}

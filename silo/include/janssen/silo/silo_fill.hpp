@@ -53,7 +53,13 @@ struct SiloFillOptions {
   double release_spin = 5.0;       // spin uniform in [-w, w] [rad/s], >= 0
   bool random_orientation = true;  // ellipses: angle uniform in [0, pi) (else 0)
   ReleaseMode release_mode = ReleaseMode::point;
-  double release_span = 0.0;       // [m] rain: width of the release interval, >= 0, <= 2R - 2a
+  double release_span = 0.0;       // [m] rain: width of the release interval, >= 0, <= 2R / K - 2a
+  // Sources K: each release puts K particles at once, one per lane of width 2R / K, at the lane
+  // centres x_k = -R + (k + 1/2) 2R / K (plus the jitter and, in rain mode, the span); particle k at
+  // y = (highest point of the particles within 2a of its x, or the floor) + release_gap a. With K = 1
+  // the paper's drip (the height from the highest particle point of the silo). For wide silos: the
+  // number of releases, so the simulated time, falls by K.
+  std::uint64_t release_sources = 1;  // >= 1
 
   // Trigger for the next drop, checked every check_interval seconds of simulated time.
   DropTrigger trigger = DropTrigger::mean_kinetic_energy;
