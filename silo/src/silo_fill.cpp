@@ -96,6 +96,16 @@ std::uint64_t steps_per_check(double interval, double dt) {
 
 }  // namespace
 
+// Per-particle values cached against the inputs they came from (a sleeper keeps its angle and its
+// stored force, so its half height and |F| are computed once per sleep, not at every check). A
+// value is reused only when its inputs compare equal, so every figure is the one computed afresh.
+struct HalfHeightMemo {
+  double angle = std::nan(""), value = 0;  // NaN: never equal, so the first use computes
+};
+struct ForceMemo {
+  double fx = std::nan(""), fy = 0, norm = 0, ratio = 0;  // norm = |F| [N], ratio = |F| / (m g)
+};
+
 struct SiloFill::Impl {
   SiloFillOptions opt;
   md::Options engine;
@@ -103,6 +113,28 @@ struct SiloFill::Impl {
   FillProgress prog;
   double a = 0, b = 0;
   std::size_t last_index = 0;
+  mutable std::vector<HalfHeightMemo> half_height_memo;
+  mutable std::vector<ForceMemo> force_memo;
+  mutable double mass_sum = 0;  // sum m_i over mass_count particles (check_energy's quick test)
+  mutable std::size_t mass_count = 0;
+
+  double half_height(std::size_t i) const {
+    const md::Particles& p = sys.particles();
+    if (half_height_memo.size() < p.size()) half_height_memo.resize(p.size());
+    HalfHeightMemo& m = half_height_memo[i];
+    if (!(p.angle[i] == m.angle)) m = {p.angle[i], ellipse_half_height(p.a[i], p.b[i], p.angle[i])};
+    return m.value;
+  }
+  const ForceMemo& force(std::size_t i) const {
+    const md::Particles& p = sys.particles();
+    if (force_memo.size() < p.size()) force_memo.resize(p.size());
+    ForceMemo& m = force_memo[i];
+    if (!(p.fx[i] == m.fx && p.fy[i] == m.fy)) {
+      const double norm = std::hypot(p.fx[i], p.fy[i]);
+      m = {p.fx[i], p.fy[i], norm, norm / (p.mass[i] * sys.material().gravity)};
+    }
+    return m;
+  }
 
   Impl(const SiloFillOptions& o, const md::Options& e, md::System s)
       : opt(o), engine(e), sys(std::move(s)) {
@@ -112,7 +144,6 @@ struct SiloFill::Impl {
   // Per-particle kinetic energies: total and maximum; the last particle's; max |F_i| / (m_i g).
   void kinetic(double& total, double& max, double& last, double& force_ratio, double& mean_force_ratio) const {
     const md::Particles& p = sys.particles();
-    const double g = sys.material().gravity;
     total = 0;
     max = 0;
     last = 0;
@@ -123,7 +154,7 @@ struct SiloFill::Impl {
       total += e;
       max = std::max(max, e);
       if (i + 1 == p.size()) last = e;
-      const double r = std::hypot(p.fx[i], p.fy[i]) / (p.mass[i] * g);
+      const double r = force(i).ratio;
       force_ratio = std::max(force_ratio, r);
       mean_force_ratio += r;
     }
@@ -139,6 +170,13 @@ struct SiloFill::Impl {
     const md::Particles& p = sys.particles();
     const double g = sys.material().gravity;
     const double height = top() + (opt.release_gap + 1) * a;
+    // bound >= g H sum m_i (height > 0): well below that, the sum below cannot be exceeded.
+    if (mass_count != p.size()) {
+      mass_sum = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) mass_sum += p.mass[i];
+      mass_count = p.size();
+    }
+    if (total <= 9 * g * height * mass_sum) return;
     double bound = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       bound += p.mass[i] * g * height + p.mass[i] * opt.release_speed * opt.release_speed +
@@ -160,7 +198,7 @@ struct SiloFill::Impl {
   double top() const {
     const md::Particles& p = sys.particles();
     double t = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) t = std::max(t, p.y[i] + ellipse_half_height(p.a[i], p.b[i], p.angle[i]));
+    for (std::size_t i = 0; i < p.size(); ++i) t = std::max(t, p.y[i] + half_height(i));
     return t;
   }
 
@@ -180,7 +218,7 @@ struct SiloFill::Impl {
       if (sys.sleeping(i) || !(p.y[i] < below)) continue;
       const double e = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
       if (e < opt.sleep_ke &&
-          (opt.sleep_force_ratio == 0 || std::hypot(p.fx[i], p.fy[i]) < opt.sleep_force_ratio * p.mass[i] * g)) {
+          (opt.sleep_force_ratio == 0 || force(i).norm < opt.sleep_force_ratio * p.mass[i] * g)) {
         sys.set_sleeping(i, true);
         ++prog.slept;
       }
