@@ -19,20 +19,25 @@ void System::Impl::rebuild() {
   std::vector<std::uint32_t>&nstart = sc_start, &nj = sc_j;
   nstart.assign(n + 1, 0);
   nj.clear();
-  if (n > 0) find_pairs(nstart, nj);
+  if (n > 0) {
+    const std::size_t n0 = x_build.size();
+    const bool have_list = n0 > 0 && n0 <= n && start.size() == n0 + 1 && build_skin == options.neighbour_skin;
+    if (!have_list || !find_pairs_of_moved(nstart, nj)) find_pairs(nstart, nj);
+  }
   carry_records(nstart, nj);
   index_partners();
   activity_valid = false;
   x_build = p.x;
   y_build = p.y;
+  build_skin = options.neighbour_skin;
   max_disp2 = 0;
   neighbours_valid = true;
   ++rebuilds;
 }
 
-// Cell list, then for each i the partners j > i within the cutoff, ascending: nstart (n + 1) and
-// nj in CSR form. Requires n > 0.
-void System::Impl::find_pairs(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj) {
+// The cell list of every particle, cells of side h >= 2 max a + skin (the longest cutoff): sc_cell_of,
+// sc_cell_start (CSR over nx x ny cells), sc_items. Requires n > 0.
+void System::Impl::build_cells(int& nx, int& ny) {
   const std::size_t n = p.size();
   const double skin = options.neighbour_skin;
   double amax = 0, xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
@@ -48,7 +53,8 @@ void System::Impl::find_pairs(std::vector<std::uint32_t>& nstart, std::vector<st
   // Cap the grid at about 4n + 64 cells (a stray particle far away must not blow it up).
   const double cells_max = 4.0 * static_cast<double>(n) + 64.0;
   while ((std::floor(ex / h) + 1.0) * (std::floor(ey / h) + 1.0) > cells_max) h *= 1.5;
-  const int nx = static_cast<int>(std::floor(ex / h)) + 1, ny = static_cast<int>(std::floor(ey / h)) + 1;
+  nx = static_cast<int>(std::floor(ex / h)) + 1;
+  ny = static_cast<int>(std::floor(ey / h)) + 1;
   std::vector<std::uint32_t>&cell_of = sc_cell_of, &cell_start = sc_cell_start, &items = sc_items;
   cell_of.resize(n);
   items.resize(n);
@@ -60,27 +66,105 @@ void System::Impl::find_pairs(std::vector<std::uint32_t>& nstart, std::vector<st
     ++cell_start[cell_of[i] + 1];
   }
   for (std::size_t c = 0; c + 1 < cell_start.size(); ++c) cell_start[c + 1] += cell_start[c];
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) items[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  sc_fill.assign(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) items[sc_fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+// Calls f(j) for every particle j != i in the 3 x 3 cells around i's.
+template <class F>
+void System::Impl::for_cell_neighbours(std::size_t i, int nx, int ny, F&& f) const {
+  const int cx = static_cast<int>(sc_cell_of[i] % static_cast<std::uint32_t>(nx)),
+            cy = static_cast<int>(sc_cell_of[i] / static_cast<std::uint32_t>(nx));
+  for (int yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
+    for (int xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx) {
+      const std::size_t c = static_cast<std::size_t>(yy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(xx);
+      for (std::uint32_t q = sc_cell_start[c]; q < sc_cell_start[c + 1]; ++q)
+        if (sc_items[q] != i) f(sc_items[q]);
+    }
+}
+
+// The Verlet test of the pair (i, j), i < j: |r_j - r_i| < a_i + a_j + skin.
+inline bool System::Impl::within_cutoff(std::uint32_t i, std::uint32_t j, double skin) const {
+  const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], rc = p.a[i] + p.a[j] + skin;
+  return dx * dx + dy * dy < rc * rc;
+}
+
+// Cell list, then for each i the partners j > i within the cutoff, ascending: nstart (n + 1) and
+// nj in CSR form. Requires n > 0.
+void System::Impl::find_pairs(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj) {
+  const std::size_t n = p.size();
+  const double skin = options.neighbour_skin;
+  int nx = 0, ny = 0;
+  build_cells(nx, ny);
   nj.reserve(4 * n);
   for (std::size_t i = 0; i < n; ++i) {
-    const int cx = static_cast<int>(cell_of[i] % nx), cy = static_cast<int>(cell_of[i] / nx);
     const std::size_t first = nj.size();
-    for (int yy = std::max(0, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
-      for (int xx = std::max(0, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx) {
-        const std::size_t c = static_cast<std::size_t>(yy) * nx + xx;
-        for (std::uint32_t q = cell_start[c]; q < cell_start[c + 1]; ++q) {
-          const std::uint32_t j = items[q];
-          if (j <= i) continue;
-          const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], rc = p.a[i] + p.a[j] + skin;
-          if (dx * dx + dy * dy < rc * rc) nj.push_back(j);
-        }
-      }
+    const auto ii = static_cast<std::uint32_t>(i);
+    for_cell_neighbours(i, nx, ny, [&](std::uint32_t j) {
+      if (j > ii && within_cutoff(ii, j, skin)) nj.push_back(j);
+    });
     std::sort(nj.begin() + static_cast<std::ptrdiff_t>(first), nj.end());
     nstart[i + 1] = static_cast<std::uint32_t>(nj.size());
   }
+}
+
+// The list find_pairs would give, from the last one: a pair of two particles that have not moved
+// since the last build (x, y equal to x_build, y_build) is in it iff it was in the last list (the
+// same test on the same numbers); only the moved particles and those added since are searched.
+// Returns false, leaving nstart and nj untouched, when more than a quarter of the particles moved
+// (find_pairs is then cheaper). Requires the last list to be of the first x_build.size() particles
+// at x_build, y_build with the current skin.
+bool System::Impl::find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj) {
+  const std::size_t n = p.size(), n0 = x_build.size();
+  std::vector<std::uint8_t>& moved = sc_moved;
+  std::vector<std::uint32_t>& moved_list = sc_moved_list;
+  moved.assign(n, 1);
+  moved_list.clear();
+  for (std::size_t i = 0; i < n0; ++i) moved[i] = !(p.x[i] == x_build[i] && p.y[i] == y_build[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    if (moved[i]) moved_list.push_back(static_cast<std::uint32_t>(i));
+  if (4 * moved_list.size() > n) return false;
+  const double skin = options.neighbour_skin;
+  int nx = 0, ny = 0;
+  build_cells(nx, ny);
+  // New pairs with a moved end, each found once (from its moved end, from the lower one if both
+  // moved), binned by their lower index: rows in sc_found_start / sc_found.
+  std::vector<std::uint32_t>&lo = sc_found_lo, &hi = sc_found_hi;
+  lo.clear();
+  hi.clear();
+  for (const std::uint32_t m : moved_list)
+    for_cell_neighbours(m, nx, ny, [&](std::uint32_t j) {
+      if (moved[j] && j < m) return;
+      const std::uint32_t i0 = std::min(m, j), j0 = std::max(m, j);
+      if (within_cutoff(i0, j0, skin)) {
+        lo.push_back(i0);
+        hi.push_back(j0);
+      }
+    });
+  std::vector<std::uint32_t>&fstart = sc_found_start, &found = sc_found;
+  fstart.assign(n + 1, 0);
+  for (const std::uint32_t i : lo) ++fstart[i + 1];
+  for (std::size_t i = 0; i < n; ++i) fstart[i + 1] += fstart[i];
+  found.resize(lo.size());
+  sc_fill.assign(fstart.begin(), fstart.end() - 1);
+  for (std::size_t e = 0; e < lo.size(); ++e) found[sc_fill[lo[e]]++] = hi[e];
+  // Row i: the found partners merged with the old partners that did not move (none if i moved).
+  nj.reserve(pair_j.size() + found.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto f0 = found.begin() + fstart[i], f1 = found.begin() + fstart[i + 1];
+    std::sort(f0, f1);
+    auto f = f0;
+    if (!moved[i])
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::uint32_t j = pair_j[k];
+        if (moved[j]) continue;
+        for (; f != f1 && *f < j; ++f) nj.push_back(*f);
+        nj.push_back(j);
+      }
+    for (; f != f1; ++f) nj.push_back(*f);
+    nstart[i + 1] = static_cast<std::uint32_t>(nj.size());
+  }
+  return true;
 }
 
 // Makes (nstart, nj) the live pair list with fresh records (xi = 0, lambda = 0.5), carrying the

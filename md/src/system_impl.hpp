@@ -123,6 +123,9 @@ struct System::Impl {
   std::vector<PairForce> sc_force;
   std::vector<ContactView> sc_view;
   std::vector<std::uint8_t> sc_frozen;
+  std::vector<std::uint8_t> sc_moved;
+  std::vector<std::uint32_t> sc_fill, sc_moved_list, sc_found_lo, sc_found_hi, sc_found_start, sc_found;
+  double build_skin = 0;  // the skin of the last build
 
   // Sleeping particles (System::set_sleeping). The lists below follow asleep and the pair list;
   // activity_valid = false after either changes.
@@ -174,7 +177,12 @@ struct System::Impl {
 
   // neighbours.cpp
   void rebuild();
+  void build_cells(int& nx, int& ny);
+  template <class F>
+  void for_cell_neighbours(std::size_t i, int nx, int ny, F&& f) const;
+  bool within_cutoff(std::uint32_t i, std::uint32_t j, double skin) const;
   void find_pairs(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
+  bool find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
   void carry_records(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
   void index_partners();
 
