@@ -14,14 +14,13 @@
 namespace janssen::md {
 
 // Velocity Verlet, first half: v += F dt/2m, x += v dt on the awake particles; my_max = the
-// thread's largest squared drift from the build positions [m^2].
+// thread's largest squared drift from the build positions [m^2]. Ellipses: in blocks of
+// kShapeBlock particles, whose shape matrices are then formed together (detail::sin_cos_batch).
 template <class S>
 void System::Impl::kick_drift(double dt, double half, double& my_max) {
   my_max = 0.0;
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
-    const std::size_t q = awake[static_cast<std::size_t>(qq)];
+  const auto move = [&](std::size_t q) {
     const double im = half / p.mass[q];
     p.vx[q] += p.fx[q] * im;
     p.vy[q] += p.fy[q] * im;
@@ -29,9 +28,30 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
     p.x[q] += p.vx[q] * dt;
     p.y[q] += p.vy[q] * dt;
     p.angle[q] += p.omega[q] * dt;
-    if constexpr (S::is_ellipse) shape_m[q] = shape_matrix(p.a[q], p.b[q], p.angle[q]);
     const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
     my_max = std::max(my_max, dx * dx + dy * dy);
+  };
+  if constexpr (S::is_ellipse) {
+    constexpr int B = kShapeBlock;
+    const std::ptrdiff_t nblocks = (na + B - 1) / B;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
+      const std::ptrdiff_t first = blk * B, count = std::min<std::ptrdiff_t>(B, na - first);
+      double two_angle[B] = {}, s2[B], c2[B];
+      for (std::ptrdiff_t l = 0; l < count; ++l) {
+        const std::size_t q = awake[static_cast<std::size_t>(first + l)];
+        move(q);
+        two_angle[l] = 2.0 * p.angle[q];
+      }
+      detail::sin_cos_batch<B>(two_angle, s2, c2);
+      for (std::ptrdiff_t l = 0; l < count; ++l) {
+        const std::size_t q = awake[static_cast<std::size_t>(first + l)];
+        shape_m[q] = shape_matrix_from(p.a[q], p.b[q], s2[l], c2[l]);
+      }
+    }
+  } else {
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t qq = 0; qq < na; ++qq) move(awake[static_cast<std::size_t>(qq)]);
   }
 }
 

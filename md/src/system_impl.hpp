@@ -241,6 +241,7 @@ struct System::Impl {
   // integrate.cpp
   template <class S>
   void run(std::uint64_t nsteps);
+  static constexpr int kShapeBlock = 8;  // kick_drift's batch of shape matrices
   template <class S>
   void kick_drift(double dt, double half, double& my_max);  // velocity Verlet's first half
   template <class S>

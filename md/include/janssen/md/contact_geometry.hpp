@@ -74,14 +74,72 @@ inline void sin_cos(double x, double& sin_x, double& cos_x) {
   std::memcpy(&cos_x, &out_c, sizeof cos_x);
 }
 
+// sin_cos of B values at once, the same bits lane by lane: the same operations, with the quadrant
+// read from the low bits of x 2/pi + 1.5 2^52 (which hold k mod 4) instead of a conversion to
+// integer, so that the loop vectorises. Any |x| >= 1e6 (or NaN) sends the whole batch to sin_cos.
+template <int B>
+inline void sin_cos_batch(const double* x, double* sin_x, double* cos_x) {
+#if defined(__FAST_MATH__)
+  bool scalar = true;
+#else
+  bool scalar = false;
+  for (int l = 0; l < B; ++l) scalar |= !(std::fabs(x[l]) < 1e6);
+#endif
+  if (scalar) {
+    for (int l = 0; l < B; ++l) sin_cos(x[l], sin_x[l], cos_x[l]);
+    return;
+  }
+  constexpr double two_over_pi = 0.63661977236758134308, round_shift = 6755399441055744.0;  // 1.5 * 2^52
+  constexpr double p1 = 1.5707963267341256, p2 = 6.077100506303966e-11, p3 = 2.0222662487959506e-21;
+  for (int l = 0; l < B; ++l) {
+    const double shifted = x[l] * two_over_pi + round_shift;
+    const double kd = shifted - round_shift;
+    const double r = ((x[l] - kd * p1) - kd * p2) - kd * p3, r2 = r * r;
+    const double sr =
+        r + r * r2 *
+                (-1.6666666666666666667e-1 +
+                 r2 * (8.3333333333333333333e-3 +
+                       r2 * (-1.9841269841269841270e-4 +
+                             r2 * (2.7557319223985890653e-6 +
+                                   r2 * (-2.5052108385441718775e-8 +
+                                         r2 * (1.6059043836821614599e-10 +
+                                               r2 * (-7.6471637318198164759e-13 + r2 * 2.8114572543455207632e-15)))))));
+    const double cr =
+        1.0 + r2 * (-0.5 +
+                    r2 * (4.1666666666666666667e-2 +
+                          r2 * (-1.3888888888888888889e-3 +
+                                r2 * (2.4801587301587301587e-5 +
+                                      r2 * (-2.7557319223985890653e-7 +
+                                            r2 * (2.0876756987868098979e-9 +
+                                                  r2 * (-1.1470745597729724714e-11 +
+                                                        r2 * (4.7794773323873852974e-14 +
+                                                              r2 * -1.5619206968586226462e-16))))))));
+    std::uint64_t bits, bs, bc;
+    std::memcpy(&bits, &shifted, sizeof bits);
+    std::memcpy(&bs, &sr, sizeof bs);
+    std::memcpy(&bc, &cr, sizeof bc);
+    const std::uint64_t q = bits & 3u;  // shifted = 2^52 + 2^51 + k exactly, so its low bits are k's
+    const std::uint64_t swap = 0u - (q & 1u);
+    const std::uint64_t out_s = ((bs & ~swap) | (bc & swap)) ^ ((q & 2u) << 62);
+    const std::uint64_t out_c = ((bc & ~swap) | (bs & swap)) ^ (((q + 1u) & 2u) << 62);
+    std::memcpy(&sin_x[l], &out_s, sizeof out_s);
+    std::memcpy(&cos_x[l], &out_c, sizeof out_c);
+  }
+}
+
 }  // namespace detail
 
-// A = R diag(a^2, b^2) R^T = (a^2 + b^2)/2 I + (a^2 - b^2)/2 [[cos 2t, sin 2t], [sin 2t, -cos 2t]].
+// A = R diag(a^2, b^2) R^T = (a^2 + b^2)/2 I + (a^2 - b^2)/2 [[cos 2t, sin 2t], [sin 2t, -cos 2t]]
+// from s2 = sin 2t, c2 = cos 2t.
+inline ShapeMatrix shape_matrix_from(double a, double b, double s2, double c2) {
+  const double p = 0.5 * (a * a + b * b), q = 0.5 * (a * a - b * b);
+  return {p + q * c2, q * s2, p - q * c2};
+}
+
 inline ShapeMatrix shape_matrix(double a, double b, double angle) {
   double s2, c2;
   detail::sin_cos(2.0 * angle, s2, c2);
-  const double p = 0.5 * (a * a + b * b), q = 0.5 * (a * a - b * b);
-  return {p + q * c2, q * s2, p - q * c2};
+  return shape_matrix_from(a, b, s2, c2);
 }
 
 // Result of one contact test. touching == false leaves the other fields unspecified except lambda.
