@@ -14,26 +14,30 @@ namespace janssen::md {
 
 namespace {
 
-void set_bit(std::vector<std::uint64_t>& bits, std::size_t i, bool on) {
-  const std::uint64_t m = std::uint64_t(1) << (i & 63);
-  if (on) bits[i >> 6] |= m;
-  else bits[i >> 6] &= ~m;
-}
+constexpr std::uint32_t absent = 0xffffffffu;
 
-// The set bits of `bits`, ascending.
-void list_from_bits(const std::vector<std::uint64_t>& bits, std::vector<std::uint32_t>& out) {
-  out.clear();
-  for (std::size_t w = 0; w < bits.size(); ++w)
-    for (std::uint64_t x = bits[w]; x != 0; x &= x - 1)
-      out.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x))));
+// Puts i in or out of the unordered list `items`, pos[i] its position there (absent: not in it):
+// O(1), the last item moving into the hole.
+void set_member(std::vector<std::uint32_t>& items, std::vector<std::uint32_t>& pos, std::uint32_t i, bool on) {
+  if (on) {
+    if (pos[i] != absent) return;
+    pos[i] = static_cast<std::uint32_t>(items.size());
+    items.push_back(i);
+  } else if (pos[i] != absent) {
+    const std::uint32_t last = items.back();
+    items[pos[i]] = last;
+    pos[last] = pos[i];
+    items.pop_back();
+    pos[i] = absent;
+  }
 }
 
 }  // namespace
 
 // Rebuilds awake / active / border from asleep and the pair list, and evaluates at rest (dt = 0,
 // on copies of the springs, lambda not written) every sleeping pair and sleeper's walls not yet
-// frozen. Serial; O(n + pairs) plus the newly frozen evaluations. Also sets the counts and bit sets
-// that update_activity keeps.
+// frozen. Serial; O(n + pairs) plus the newly frozen evaluations. Also sets the counts and list
+// positions that update_activity keeps.
 template <class S>
 void System::Impl::refresh_activity() {
   const std::size_t n = p.size(), np = pair_i.size();
@@ -42,11 +46,14 @@ void System::Impl::refresh_activity() {
   pair_frozen.resize(np, 0);
   pair_awake_ends.resize(np);
   awake_partners.assign(n, 0);
-  awake_bits.assign((n + 63) / 64, 0);
-  border_bits.assign((n + 63) / 64, 0);
-  active_bits.assign((np + 63) / 64, 0);
+  awake.clear();
+  active.clear();
+  border.clear();
+  awake_pos.assign(n, absent);
+  border_pos.assign(n, absent);
+  active_pos.assign(np, absent);
   for (std::size_t i = 0; i < n; ++i)
-    if (!asleep[i]) set_bit(awake_bits, i, true);
+    if (!asleep[i]) set_member(awake, awake_pos, static_cast<std::uint32_t>(i), true);
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = pair_i[k], j = pair_j[k];
     const bool awake_i = !asleep[i], awake_j = !asleep[j];
@@ -63,16 +70,16 @@ void System::Impl::refresh_activity() {
 
 // After set_sleeping or wakes changed the particles in activity_changes (the pair list unchanged):
 // the counts of their pairs and partners, then settle_touched on those alone. The lists, the frozen
-// records and walls_frozen end as refresh_activity would leave them. O(changes x partners) plus
-// O((n + pairs) / 64) for the lists.
+// records and walls_frozen end as refresh_activity would leave them (the lists as sets: their order
+// differs). O(changes x partners).
 template <class S>
 void System::Impl::update_activity() {
   touched_pairs.clear();
   touched_particles.clear();
   for (const std::uint32_t q : activity_changes) {
     const bool now_awake = !asleep[q];
-    if (now_awake == bool((awake_bits[q >> 6] >> (q & 63)) & 1)) continue;
-    set_bit(awake_bits, q, now_awake);
+    if (now_awake == (awake_pos[q] != absent)) continue;
+    set_member(awake, awake_pos, q, now_awake);
     const int d = now_awake ? 1 : -1;
     for (std::uint32_t k = start[q]; k < start[q + 1]; ++k) {
       pair_awake_ends[k] = static_cast<std::uint8_t>(pair_awake_ends[k] + d);
@@ -93,13 +100,13 @@ void System::Impl::update_activity() {
 }
 
 // For the touched pairs and particles (repeats allowed): active bit, frozen flag and the at-rest
-// evaluation of pairs and walls that just froze, border bit; then the lists from the bits.
+// evaluation of pairs and walls that just froze, border membership.
 template <class S>
 void System::Impl::settle_touched() {
   const std::size_t nw = walls.size();
   for (const std::uint32_t k : touched_pairs) {
     const bool active_k = pair_awake_ends[k] > 0;
-    set_bit(active_bits, k, active_k);
+    set_member(active, active_pos, k, active_k);
     if (active_k) {
       pair_frozen[k] = 0;
     } else if (!pair_frozen[k]) {
@@ -115,7 +122,7 @@ void System::Impl::settle_touched() {
   for (const std::uint32_t q : touched_particles) {
     if (!asleep[q]) {
       walls_frozen[q] = 0;
-      set_bit(border_bits, q, false);
+      set_member(border, border_pos, q, false);
       continue;
     }
     if (!walls_frozen[q] && nw > 0) {
@@ -125,16 +132,14 @@ void System::Impl::settle_touched() {
       particle_forces<S>(q, 0.0, ws.data(), wh.data(), fx, fy, t);
     }
     walls_frozen[q] = 1;
-    set_bit(border_bits, q, awake_partners[q] > 0);
+    set_member(border, border_pos, q, awake_partners[q] > 0);
   }
-  list_from_bits(awake_bits, awake);
-  list_from_bits(active_bits, active);
-  list_from_bits(border_bits, border);
   activity_changes.clear();
-  wake_flag.assign(border.size(), 0);
-  wake_fx.assign(border.size(), 0.0);
-  wake_fy.assign(border.size(), 0.0);
-  wake_t.assign(border.size(), 0.0);
+  // written by wake_rule_scan for every entry before apply_wakes reads them
+  wake_flag.resize(border.size());
+  wake_fx.resize(border.size());
+  wake_fy.resize(border.size());
+  wake_t.resize(border.size());
   activity_valid = true;
 }
 

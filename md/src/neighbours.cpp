@@ -111,7 +111,7 @@ void System::Impl::find_pairs(std::vector<std::uint32_t>& nstart, std::vector<st
 // The list find_pairs would give, from the last one: a pair of two particles that have not moved
 // since the last build (x, y equal to x_build, y_build) is in it iff it was in the last list (the
 // same test on the same numbers); only the moved particles and those added since are searched.
-// Returns false, leaving nstart and nj untouched, when more than a quarter of the particles moved
+// Returns false, leaving nstart and nj untouched, when more than half of the particles moved
 // (find_pairs is then cheaper). Requires the last list to be of the first x_build.size() particles
 // at x_build, y_build with the current skin.
 bool System::Impl::find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj) {
@@ -123,7 +123,7 @@ bool System::Impl::find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::
   for (std::size_t i = 0; i < n0; ++i) moved[i] = !(p.x[i] == x_build[i] && p.y[i] == y_build[i]);
   for (std::size_t i = 0; i < n; ++i)
     if (moved[i]) moved_list.push_back(static_cast<std::uint32_t>(i));
-  if (4 * moved_list.size() > n) return false;
+  if (2 * moved_list.size() > n) return false;
   const double skin = options.neighbour_skin;
   int nx = 0, ny = 0;
   build_cells(nx, ny);
@@ -152,7 +152,7 @@ bool System::Impl::find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::
   nj.reserve(pair_j.size() + found.size());
   for (std::size_t i = 0; i < n; ++i) {
     const auto f0 = found.begin() + fstart[i], f1 = found.begin() + fstart[i + 1];
-    std::sort(f0, f1);
+    if (f1 - f0 > 1) std::sort(f0, f1);
     auto f = f0;
     if (!moved[i])
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {

@@ -133,18 +133,20 @@ struct System::Impl {
   std::size_t sleepers = 0;
   std::uint64_t wakes = 0;                 // engine wakes (diagnostics)
   bool activity_valid = false;
-  std::vector<std::uint32_t> awake;        // awake particles, ascending
-  std::vector<std::uint32_t> active;       // pairs with an awake particle, ascending
-  std::vector<std::uint32_t> border;       // sleeping particles with an awake Verlet partner, ascending
+  // Unordered (every loop over them does per-item work that no other item reads, so the order
+  // cannot change a result); *_pos: an item's position in its list, 0xffffffff when not in it.
+  std::vector<std::uint32_t> awake;        // awake particles
+  std::vector<std::uint32_t> active;       // pairs with an awake particle
+  std::vector<std::uint32_t> border;       // sleeping particles with an awake Verlet partner
+  std::vector<std::uint32_t> awake_pos, active_pos, border_pos;
   std::vector<std::uint8_t> pair_frozen;   // pair of two sleepers whose at-rest force is in pair_force
   std::vector<std::uint8_t> walls_frozen;  // sleeper whose at-rest wall views are in wall_view
   std::vector<std::uint8_t> wake_flag;     // per border entry
   std::vector<double> wake_fx, wake_fy, wake_t;  // per border entry: the net force now
   // Incremental upkeep of the lists above (update_activity): awake ends per pair, awake Verlet
-  // partners per particle, the lists as bit sets, and the particles set_sleeping changed since.
+  // partners per particle, and the particles set_sleeping changed since.
   std::vector<std::uint8_t> pair_awake_ends;
   std::vector<std::uint32_t> awake_partners;
-  std::vector<std::uint64_t> awake_bits, active_bits, border_bits;
   std::vector<std::uint32_t> activity_changes, touched_pairs, touched_particles;
   std::vector<double> wall_scratch, wall_hist_scratch;
 
