@@ -224,6 +224,7 @@ void System::set_sleeping(std::size_t i, bool asleep) {
   m.view_fresh = false;
 }
 bool System::sleeping(std::size_t i) const { return i < size() && impl_->asleep[i] != 0; }
+const std::vector<std::uint8_t>& System::sleeping_flags() const { return impl_->asleep; }
 void System::wake_all() {
   Impl& m = *impl_;
   if (m.sleepers == 0) return;

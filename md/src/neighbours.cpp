@@ -22,7 +22,12 @@ void System::Impl::rebuild() {
   if (n > 0) {
     const std::size_t n0 = x_build.size();
     const bool have_list = n0 > 0 && n0 <= n && start.size() == n0 + 1 && build_skin == options.neighbour_skin;
-    if (!have_list || !find_pairs_of_moved(nstart, nj)) find_pairs(nstart, nj);
+    if (!have_list || !find_pairs_of_moved(nstart, nj)) {
+      find_pairs(nstart, nj);
+      map_old_pairs(nstart, nj);
+    }
+  } else {
+    sc_old.clear();
   }
   carry_records(nstart, nj);
   index_partners();
@@ -148,64 +153,91 @@ bool System::Impl::find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::
   found.resize(lo.size());
   sc_fill.assign(fstart.begin(), fstart.end() - 1);
   for (std::size_t e = 0; e < lo.size(); ++e) found[sc_fill[lo[e]]++] = hi[e];
-  // Row i: the found partners merged with the old partners that did not move (none if i moved).
+  // Row i: the found partners merged with the old partners that did not move (none if i moved);
+  // sc_old[k]: the old index of new pair k (absent_pair if new), from the same merge.
+  std::vector<std::uint32_t>& old_of = sc_old;
+  old_of.clear();
   nj.reserve(pair_j.size() + found.size());
+  old_of.reserve(pair_j.size() + found.size());
   for (std::size_t i = 0; i < n; ++i) {
     const auto f0 = found.begin() + fstart[i], f1 = found.begin() + fstart[i + 1];
     if (f1 - f0 > 1) std::sort(f0, f1);
     auto f = f0;
-    if (!moved[i])
+    if (i < n0)
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = pair_j[k];
-        if (moved[j]) continue;
-        for (; f != f1 && *f < j; ++f) nj.push_back(*f);
-        nj.push_back(j);
+        for (; f != f1 && *f < j; ++f) {
+          nj.push_back(*f);
+          old_of.push_back(absent_pair);
+        }
+        if (f != f1 && *f == j) {  // a moved end, still within the cutoff
+          nj.push_back(j);
+          old_of.push_back(k);
+          ++f;
+        } else if (!moved[i] && !moved[j]) {
+          nj.push_back(j);
+          old_of.push_back(k);
+        }
       }
-    for (; f != f1; ++f) nj.push_back(*f);
+    for (; f != f1; ++f) {
+      nj.push_back(*f);
+      old_of.push_back(absent_pair);
+    }
     nstart[i + 1] = static_cast<std::uint32_t>(nj.size());
   }
   return true;
 }
 
+// sc_old for a list from find_pairs: the old index of each new pair (absent_pair if new), by merging
+// the rows of the two lists.
+void System::Impl::map_old_pairs(const std::vector<std::uint32_t>& nstart, const std::vector<std::uint32_t>& nj) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t>& old_of = sc_old;
+  old_of.assign(nj.size(), absent_pair);
+  for (std::size_t i = 0; i < n && i + 1 < start.size(); ++i) {  // rows of particles added since: all new
+    std::uint32_t o = start[i];
+    const std::uint32_t oend = start[i + 1];
+    for (std::uint32_t k = nstart[i]; k < nstart[i + 1] && o < oend; ++k) {
+      while (o < oend && pair_j[o] < nj[k]) ++o;
+      if (o < oend && pair_j[o] == nj[k]) old_of[k] = o;
+    }
+  }
+}
+
 // Makes (nstart, nj) the live pair list with fresh records (xi = 0, lambda = 0.5), carrying the
-// records of pairs in both lists over; the scratch arrays take the old ones.
+// records of the pairs in both lists over (sc_old); the scratch arrays take the old ones.
 void System::Impl::carry_records(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj) {
   const std::size_t n = p.size(), np = nj.size();
+  const std::vector<std::uint32_t>& old_of = sc_old;
   std::vector<std::uint32_t>& ni = sc_i;
   ni.resize(np);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) ni[k] = static_cast<std::uint32_t>(i);
   std::vector<double>&nspring = sc_spring, &nhist = sc_hist, &nlambda = sc_lambda;
-  nspring.assign(np, 0.0);
-  nhist.assign(np, 0.0);
-  nlambda.assign(np, 0.5);
   // Frozen pairs (two sleepers) keep their at-rest force and view: re-evaluating them would give
   // the same bits (same positions, spring and lambda), so carrying them only saves the work.
   std::vector<PairForce>& nforce = sc_force;
   std::vector<ContactView>& nview = sc_view;
   std::vector<std::uint32_t>& ntouch = sc_touch;
   std::vector<std::uint8_t>& nfrozen = sc_frozen;
-  nforce.assign(np, PairForce{0, 0, 0, 0});
-  nview.assign(np, ContactView{0, 0, 0, 0, 0, 0, 0});
-  ntouch.assign(np, 0);
-  nfrozen.assign(np, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = nstart[i]; k < nstart[i + 1]; ++k) ni[k] = static_cast<std::uint32_t>(i);
-    if (i + 1 >= start.size()) continue;  // particle added since the last build
-    std::uint32_t o = start[i];
-    const std::uint32_t oend = start[i + 1];
-    for (std::uint32_t k = nstart[i]; k < nstart[i + 1] && o < oend; ++k) {
-      while (o < oend && pair_j[o] < nj[k]) ++o;
-      if (o < oend && pair_j[o] == nj[k]) {
-        nspring[k] = spring[o];
-        nhist[k] = hist[o];
-        nlambda[k] = lambda[o];
-        if (o < pair_frozen.size() && pair_frozen[o]) {
-          nforce[k] = pair_force[o];
-          nview[k] = pair_view[o];
-          ntouch[k] = pair_touch[o];
-          nfrozen[k] = 1;
-        }
-      }
-    }
+  nspring.resize(np);
+  nhist.resize(np);
+  nlambda.resize(np);
+  nforce.resize(np);
+  nview.resize(np);
+  ntouch.resize(np);
+  nfrozen.resize(np);
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t o = old_of[k];
+    const bool carried = o != absent_pair;
+    const bool frozen = carried && o < pair_frozen.size() && pair_frozen[o];
+    nspring[k] = carried ? spring[o] : 0.0;
+    nhist[k] = carried ? hist[o] : 0.0;
+    nlambda[k] = carried ? lambda[o] : 0.5;
+    nforce[k] = frozen ? pair_force[o] : PairForce{0, 0, 0, 0};
+    nview[k] = frozen ? pair_view[o] : ContactView{0, 0, 0, 0, 0, 0, 0};
+    ntouch[k] = frozen ? pair_touch[o] : 0;
+    nfrozen[k] = frozen ? 1 : 0;
   }
   start.swap(nstart);
   pair_i.swap(ni);

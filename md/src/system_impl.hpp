@@ -125,6 +125,8 @@ struct System::Impl {
   std::vector<std::uint8_t> sc_frozen;
   std::vector<std::uint8_t> sc_moved;
   std::vector<std::uint32_t> sc_fill, sc_moved_list, sc_found_lo, sc_found_hi, sc_found_start, sc_found;
+  std::vector<std::uint32_t> sc_old;  // per new pair: its index in the last list, or absent_pair
+  static constexpr std::uint32_t absent_pair = 0xffffffffu;
   double build_skin = 0;  // the skin of the last build
 
   // Sleeping particles (System::set_sleeping). The lists below follow asleep and the pair list;
@@ -185,6 +187,7 @@ struct System::Impl {
   bool within_cutoff(std::uint32_t i, std::uint32_t j, double skin) const;
   void find_pairs(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
   bool find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
+  void map_old_pairs(const std::vector<std::uint32_t>& nstart, const std::vector<std::uint32_t>& nj);
   void carry_records(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
   void index_partners();
 

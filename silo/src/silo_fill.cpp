@@ -118,20 +118,22 @@ struct SiloFill::Impl {
   mutable double mass_sum = 0;  // sum m_i over mass_count particles (check_energy's quick test)
   mutable std::size_t mass_count = 0;
 
-  double half_height(std::size_t i) const {
-    const md::Particles& p = sys.particles();
-    if (half_height_memo.size() < p.size()) half_height_memo.resize(p.size());
+  // The memos sized to the particles (call before half_height / force).
+  void size_memos() const {
+    const std::size_t n = sys.size();
+    if (half_height_memo.size() < n) half_height_memo.resize(n);
+    if (force_memo.size() < n) force_memo.resize(n);
+  }
+  double half_height(const md::Particles& p, std::size_t i) const {
     HalfHeightMemo& m = half_height_memo[i];
     if (!(p.angle[i] == m.angle)) m = {p.angle[i], ellipse_half_height(p.a[i], p.b[i], p.angle[i])};
     return m.value;
   }
-  const ForceMemo& force(std::size_t i) const {
-    const md::Particles& p = sys.particles();
-    if (force_memo.size() < p.size()) force_memo.resize(p.size());
+  const ForceMemo& force(const md::Particles& p, std::size_t i, double g) const {
     ForceMemo& m = force_memo[i];
     if (!(p.fx[i] == m.fx && p.fy[i] == m.fy)) {
       const double norm = std::hypot(p.fx[i], p.fy[i]);
-      m = {p.fx[i], p.fy[i], norm, norm / (p.mass[i] * sys.material().gravity)};
+      m = {p.fx[i], p.fy[i], norm, norm / (p.mass[i] * g)};
     }
     return m;
   }
@@ -144,6 +146,8 @@ struct SiloFill::Impl {
   // Per-particle kinetic energies: total and maximum; the last particle's; max |F_i| / (m_i g).
   void kinetic(double& total, double& max, double& last, double& force_ratio, double& mean_force_ratio) const {
     const md::Particles& p = sys.particles();
+    const double g = sys.material().gravity;
+    size_memos();
     total = 0;
     max = 0;
     last = 0;
@@ -154,7 +158,7 @@ struct SiloFill::Impl {
       total += e;
       max = std::max(max, e);
       if (i + 1 == p.size()) last = e;
-      const double r = force(i).ratio;
+      const double r = force(p, i, g).ratio;
       force_ratio = std::max(force_ratio, r);
       mean_force_ratio += r;
     }
@@ -198,7 +202,8 @@ struct SiloFill::Impl {
   double top() const {
     const md::Particles& p = sys.particles();
     double t = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) t = std::max(t, p.y[i] + half_height(i));
+    size_memos();
+    for (std::size_t i = 0; i < p.size(); ++i) t = std::max(t, p.y[i] + half_height(p, i));
     return t;
   }
 
@@ -214,11 +219,12 @@ struct SiloFill::Impl {
   void put_to_sleep() {
     const md::Particles& p = sys.particles();
     const double below = top() - opt.sleep_depth * a, g = sys.material().gravity;
+    const std::vector<std::uint8_t>& asleep = sys.sleeping_flags();
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (sys.sleeping(i) || !(p.y[i] < below)) continue;
+      if (asleep[i] || !(p.y[i] < below)) continue;
       const double e = 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.inertia[i] * p.omega[i] * p.omega[i];
       if (e < opt.sleep_ke &&
-          (opt.sleep_force_ratio == 0 || force(i).norm < opt.sleep_force_ratio * p.mass[i] * g)) {
+          (opt.sleep_force_ratio == 0 || force(p, i, g).norm < opt.sleep_force_ratio * p.mass[i] * g)) {
         sys.set_sleeping(i, true);
         ++prog.slept;
       }

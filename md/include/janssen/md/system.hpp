@@ -126,6 +126,7 @@ class System {
   // without changing the stored force. set_sleeping throws std::invalid_argument for i >= size().
   void set_sleeping(std::size_t i, bool asleep);
   bool sleeping(std::size_t i) const;  // false for i >= size()
+  const std::vector<std::uint8_t>& sleeping_flags() const;  // size() entries, 1 = asleep
   void wake_all();
   std::size_t sleeping_count() const;
   std::uint64_t engine_wakes() const;  // diagnostics: particles woken by the wake rule so far
