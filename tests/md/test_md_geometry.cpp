@@ -266,6 +266,36 @@ TEST_CASE("md geometry: the shape-matrix sine and cosine are within 2 ulp of 1 o
   }
 }
 
+TEST_CASE("md geometry: the batched sine and cosine give the bits of sin_cos in every lane", "[md]") {
+  // Quadrants of both signs, multiples of pi/4 (the rounding of k), |x| near 1e6, and batches with
+  // one lane at or beyond 1e6 or NaN (the whole batch then goes through sin_cos).
+  md_test::Uniform u(20261222u, 0x4D440015u);
+  constexpr int B = 8;
+  int batches = 0, lanes_differ = 0;
+  for (int k = 0; k < 20000; ++k) {
+    double x[B], s[B], c[B];
+    for (int l = 0; l < B; ++l) {
+      const int kind = (k + l) % 5;
+      x[l] = kind == 0   ? u.in(-7.0, 7.0)
+             : kind == 1 ? u.in(-2000.0, 2000.0)
+             : kind == 2 ? std::round(u.in(-4000.0, 4000.0)) * M_PI / 4
+             : kind == 3 ? u.in(-999999.0, 999999.0)
+                         : std::nextafter(std::round(u.in(-20.0, 20.0)) * M_PI / 2, u.in(-1.0, 1.0) > 0 ? 10.0 : -10.0);
+    }
+    if (k % 100 == 0) x[k % B] = (k % 300 == 0) ? std::nan("") : (k % 200 == 0 ? 1e6 : -3e7);
+    detail::sin_cos_batch<B>(x, s, c);
+    for (int l = 0; l < B; ++l) {
+      double s1, c1;
+      detail::sin_cos(x[l], s1, c1);
+      const std::vector<double> got{s[l], c[l]}, want{s1, c1};
+      if (!md_test::same_bits(got, want)) ++lanes_differ;
+    }
+    ++batches;
+  }
+  CHECK(batches == 20000);
+  CHECK(lanes_differ == 0);
+}
+
 TEST_CASE("md geometry: the division-free separation test is f(lambda) >= 1 and never rejects an overlapping pair",
           "[md]") {
   md_test::Uniform u(20261217u, 0x4D440014u);

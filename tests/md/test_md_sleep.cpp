@@ -161,6 +161,65 @@ TEST_CASE("md sleep: runs with sleepers are bitwise reproducible across thread c
   CHECK(std::count(f0.begin(), f0.end(), 1) > 0);  // some particles are still asleep at the end
 }
 
+TEST_CASE("md sleep: rebuilds that search only the moved particles give the run of full rebuilds", "[md]") {
+  // The same sleeping box, its lowest three quarters put to sleep, stepped one step at a time: once
+  // as is (the Verlet rebuilds search only the particles moved since the last one, about a quarter
+  // here), once with the skin changed by one
+  // ulp before every step, which makes every step rebuild the list by a full search. Both runs
+  // must end with the same bits, and some particles must still be asleep (so the searches skipped
+  // pairs of sleepers).
+  const auto run = [](bool full) {
+    Options o;
+    o.min_awake_per_thread = 0;
+    System sys = md_test::shaken_box(o);
+    const double skin = o.neighbour_skin, other = std::nextafter(skin, 1.0);
+    const auto steps = [&](int n) {
+      for (int s = 0; s < n; ++s) {
+        if (full) {
+          o.neighbour_skin = (s % 2 == 0) ? other : skin;
+          sys.set_options(o);
+        }
+        sys.step(1);
+      }
+    };
+    steps(3000);
+    std::vector<double> y = sys.particles().y;
+    std::nth_element(y.begin(), y.begin() + 3 * y.size() / 4, y.end());
+    for (std::size_t i = 0; i < sys.size(); ++i)
+      if (sys.particles().y[i] < y[3 * y.size() / 4]) sys.set_sleeping(i, true);
+    ParticleSpec sp;
+    sp.y = top_of(sys) + 0.02;
+    sp.vy = -0.5;
+    sp.a = sys.particles().a[0];
+    sp.b = sys.particles().b[0];
+    sys.add_particle(sp);
+    steps(3000);
+    return std::make_pair(sys.particles(), sys.state().sleeping);
+  };
+  const auto [p_moved, asleep_moved] = run(false);
+  const auto [p_full, asleep_full] = run(true);
+  CHECK(identical(p_moved, p_full));
+  CHECK(asleep_moved == asleep_full);
+  CHECK(std::count(asleep_moved.begin(), asleep_moved.end(), 1) > 0);
+}
+
+TEST_CASE("md sleep: sleeping_flags lists System::sleeping for every particle", "[md]") {
+  Options o;
+  System sys = md_test::shaken_box(o);
+  sys.step(200);
+  sleep_lower_half(sys);
+  sys.step(200);
+  const std::vector<std::uint8_t>& flags = sys.sleeping_flags();
+  REQUIRE(flags.size() == sys.size());
+  std::size_t asleep = 0;
+  for (std::size_t i = 0; i < sys.size(); ++i) {
+    CHECK(bool(flags[i]) == sys.sleeping(i));
+    asleep += flags[i];
+  }
+  CHECK(asleep == sys.sleeping_count());
+  CHECK(asleep > 0);
+}
+
 TEST_CASE("md sleep: invalid uses are rejected naming the argument", "[md]") {
   System sys(ShapeKind::disk, Material{}, Options{}, silo_walls(0.05));
   ParticleSpec s;
