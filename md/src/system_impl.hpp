@@ -123,6 +123,11 @@ struct System::Impl {
   std::vector<PairForce> sc_force;
   std::vector<ContactView> sc_view;
   std::vector<std::uint8_t> sc_frozen;
+  std::vector<std::uint8_t> sc_moved;
+  std::vector<std::uint32_t> sc_fill, sc_moved_list, sc_found_lo, sc_found_hi, sc_found_start, sc_found;
+  std::vector<std::uint32_t> sc_old;  // per new pair: its index in the last list, or absent_pair
+  static constexpr std::uint32_t absent_pair = 0xffffffffu;
+  double build_skin = 0;  // the skin of the last build
 
   // Sleeping particles (System::set_sleeping). The lists below follow asleep and the pair list;
   // activity_valid = false after either changes.
@@ -130,18 +135,20 @@ struct System::Impl {
   std::size_t sleepers = 0;
   std::uint64_t wakes = 0;                 // engine wakes (diagnostics)
   bool activity_valid = false;
-  std::vector<std::uint32_t> awake;        // awake particles, ascending
-  std::vector<std::uint32_t> active;       // pairs with an awake particle, ascending
-  std::vector<std::uint32_t> border;       // sleeping particles with an awake Verlet partner, ascending
+  // Unordered (every loop over them does per-item work that no other item reads, so the order
+  // cannot change a result); *_pos: an item's position in its list, 0xffffffff when not in it.
+  std::vector<std::uint32_t> awake;        // awake particles
+  std::vector<std::uint32_t> active;       // pairs with an awake particle
+  std::vector<std::uint32_t> border;       // sleeping particles with an awake Verlet partner
+  std::vector<std::uint32_t> awake_pos, active_pos, border_pos;
   std::vector<std::uint8_t> pair_frozen;   // pair of two sleepers whose at-rest force is in pair_force
   std::vector<std::uint8_t> walls_frozen;  // sleeper whose at-rest wall views are in wall_view
   std::vector<std::uint8_t> wake_flag;     // per border entry
   std::vector<double> wake_fx, wake_fy, wake_t;  // per border entry: the net force now
   // Incremental upkeep of the lists above (update_activity): awake ends per pair, awake Verlet
-  // partners per particle, the lists as bit sets, and the particles set_sleeping changed since.
+  // partners per particle, and the particles set_sleeping changed since.
   std::vector<std::uint8_t> pair_awake_ends;
   std::vector<std::uint32_t> awake_partners;
-  std::vector<std::uint64_t> awake_bits, active_bits, border_bits;
   std::vector<std::uint32_t> activity_changes, touched_pairs, touched_particles;
   std::vector<double> wall_scratch, wall_hist_scratch;
 
@@ -174,7 +181,13 @@ struct System::Impl {
 
   // neighbours.cpp
   void rebuild();
+  void build_cells(int& nx, int& ny);
+  template <class F>
+  void for_cell_neighbours(std::size_t i, int nx, int ny, F&& f) const;
+  bool within_cutoff(std::uint32_t i, std::uint32_t j, double skin) const;
   void find_pairs(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
+  bool find_pairs_of_moved(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
+  void map_old_pairs(const std::vector<std::uint32_t>& nstart, const std::vector<std::uint32_t>& nj);
   void carry_records(std::vector<std::uint32_t>& nstart, std::vector<std::uint32_t>& nj);
   void index_partners();
 
@@ -233,6 +246,7 @@ struct System::Impl {
   // integrate.cpp
   template <class S>
   void run(std::uint64_t nsteps);
+  static constexpr int kShapeBlock = 8;  // kick_drift's batch of shape matrices
   template <class S>
   void kick_drift(double dt, double half, double& my_max);  // velocity Verlet's first half
   template <class S>
