@@ -10,7 +10,8 @@ One column per ensemble (LABEL is split at the first "="), one row per quantity:
 - the filling scalars of DIR/realizations.csv (wall_share, floor_share, packing_fraction,
   fill_height_over_R): mean +- SE over the realizations;
 - psi6_local, psi6_global, six_coordinated, mean_neighbours from DIR/realizations/rNNNN/structure.json
-  (`janssen structure FILLING --json ...`) where present: mean +- SE over the realizations that have one;
+  (`janssen structure FILLING --json ...`) where present: mean +- SE over the realizations that have one
+  (rows left out when no ensemble has one);
 - the first row says how many realizations were estimated out of those requested.
 Run with Debian's /usr/bin/python3 (standard library only).
 """
@@ -107,7 +108,10 @@ def main():
     print("| estimated / requested | " + " | ".join(
         f"{c[1].get('realizations_estimated', '-')} / {c[1].get('realizations_requested', '-')}" for c in columns) + " |")
     for q in quantities:
-        print(f"| {q} | " + " | ".join(cell(q, ens, rows, st) for _, ens, rows, st in columns) + " |")
+        cells = [cell(q, ens, rows, st) for _, ens, rows, st in columns]
+        if all(c == "-" for c in cells) and q in STRUCTURE:
+            continue  # no structure.json in any ensemble (ellipses): no row
+        print(f"| {q} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
