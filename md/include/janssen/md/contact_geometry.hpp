@@ -24,6 +24,29 @@ struct ShapeMatrix {
 
 namespace detail {
 
+// The Taylor polynomials of sin r (to r^17) and cos r (to r^18), r2 = r r, |r| <= pi/4 (sin_cos's core).
+inline void sin_cos_polynomials(double r, double r2, double& sr, double& cr) {
+  sr =
+      r + r * r2 *
+              (-1.6666666666666666667e-1 +
+               r2 * (8.3333333333333333333e-3 +
+                     r2 * (-1.9841269841269841270e-4 +
+                           r2 * (2.7557319223985890653e-6 +
+                                 r2 * (-2.5052108385441718775e-8 +
+                                       r2 * (1.6059043836821614599e-10 +
+                                             r2 * (-7.6471637318198164759e-13 + r2 * 2.8114572543455207632e-15)))))));
+  cr =
+      1.0 + r2 * (-0.5 +
+                  r2 * (4.1666666666666666667e-2 +
+                        r2 * (-1.3888888888888888889e-3 +
+                              r2 * (2.4801587301587301587e-5 +
+                                    r2 * (-2.7557319223985890653e-7 +
+                                          r2 * (2.0876756987868098979e-9 +
+                                                r2 * (-1.1470745597729724714e-11 +
+                                                      r2 * (4.7794773323873852974e-14 +
+                                                            r2 * -1.5619206968586226462e-16))))))));
+}
+
 // sin x and cos x to about 1 ulp, without branches for |x| < 1e6 (std::sin, std::cos beyond).
 // x = k pi/2 + r, k = round(2x/pi), |r| <= pi/4, with pi/2 = p1 + p2 + p3 (p1, p2 of 33 bits, so
 // k p1 and k p2 are exact for |k| < 2^20); Taylor polynomials of sin r to r^17 and cos r to r^18
@@ -43,25 +66,8 @@ inline void sin_cos(double x, double& sin_x, double& cos_x) {
   constexpr double p1 = 1.5707963267341256, p2 = 6.077100506303966e-11, p3 = 2.0222662487959506e-21;
   const double kd = (x * two_over_pi + round_shift) - round_shift;  // round to nearest
   const double r = ((x - kd * p1) - kd * p2) - kd * p3, r2 = r * r;
-  const double sr =
-      r + r * r2 *
-              (-1.6666666666666666667e-1 +
-               r2 * (8.3333333333333333333e-3 +
-                     r2 * (-1.9841269841269841270e-4 +
-                           r2 * (2.7557319223985890653e-6 +
-                                 r2 * (-2.5052108385441718775e-8 +
-                                       r2 * (1.6059043836821614599e-10 +
-                                             r2 * (-7.6471637318198164759e-13 + r2 * 2.8114572543455207632e-15)))))));
-  const double cr =
-      1.0 + r2 * (-0.5 +
-                  r2 * (4.1666666666666666667e-2 +
-                        r2 * (-1.3888888888888888889e-3 +
-                              r2 * (2.4801587301587301587e-5 +
-                                    r2 * (-2.7557319223985890653e-7 +
-                                          r2 * (2.0876756987868098979e-9 +
-                                                r2 * (-1.1470745597729724714e-11 +
-                                                      r2 * (4.7794773323873852974e-14 +
-                                                            r2 * -1.5619206968586226462e-16))))))));
+  double sr, cr;
+  sin_cos_polynomials(r, r2, sr, cr);
   // quadrant q: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for q = 0, 1, 2, 3
   const std::uint64_t q = static_cast<std::uint64_t>(static_cast<std::int64_t>(kd)) & 3u;
   const std::uint64_t swap = 0u - (q & 1u);
@@ -95,25 +101,8 @@ inline void sin_cos_batch(const double* x, double* sin_x, double* cos_x) {
     const double shifted = x[l] * two_over_pi + round_shift;
     const double kd = shifted - round_shift;
     const double r = ((x[l] - kd * p1) - kd * p2) - kd * p3, r2 = r * r;
-    const double sr =
-        r + r * r2 *
-                (-1.6666666666666666667e-1 +
-                 r2 * (8.3333333333333333333e-3 +
-                       r2 * (-1.9841269841269841270e-4 +
-                             r2 * (2.7557319223985890653e-6 +
-                                   r2 * (-2.5052108385441718775e-8 +
-                                         r2 * (1.6059043836821614599e-10 +
-                                               r2 * (-7.6471637318198164759e-13 + r2 * 2.8114572543455207632e-15)))))));
-    const double cr =
-        1.0 + r2 * (-0.5 +
-                    r2 * (4.1666666666666666667e-2 +
-                          r2 * (-1.3888888888888888889e-3 +
-                                r2 * (2.4801587301587301587e-5 +
-                                      r2 * (-2.7557319223985890653e-7 +
-                                            r2 * (2.0876756987868098979e-9 +
-                                                  r2 * (-1.1470745597729724714e-11 +
-                                                        r2 * (4.7794773323873852974e-14 +
-                                                              r2 * -1.5619206968586226462e-16))))))));
+    double sr, cr;
+    sin_cos_polynomials(r, r2, sr, cr);
     std::uint64_t bits, bs, bc;
     std::memcpy(&bits, &shifted, sizeof bits);
     std::memcpy(&bs, &sr, sizeof bs);
