@@ -93,12 +93,14 @@ TEST_CASE("scene: the [sleep] table sets the fill's sleep rule and the engine's 
   CHECK(s.engine.wake_speed == 0.02);
   CHECK(s.engine.wake_force_ratio == 0.3);
   // On only where validated (docs/md.md, "Sleeping particles"): with both force rules, for the
-  // aspect ratios and fill time steps of the validation runs (e = 2.25 at 4e-5 s, 3 at 3.3e-5 s,
-  // 4 at 2.8e-5 s).
-  const std::map<double, double> validated_dt{{2.25, 4e-5}, {3.0, 3.3e-5}, {4.0, 2.8e-5}};
+  // aspect ratio and fill time step of the validation runs (e = 2.25 at 4e-5 s), at the size
+  // validated (600 particles: `quick`); off at paper size, where it moved mu_m (docs/studies.md,
+  // "Sleeping at paper size").
+  const std::map<double, double> validated_dt{{2.25, 4e-5}};
   for (const auto& name : builtin_scene_names()) {
     const Scene b = load_scene(name);
-    const bool validated = name == "quick" || name == "paper-e2.25" || name == "paper-e3.00" || name == "paper-e4.00";
+    const bool validated = name == "quick";
+    if (validated) CHECK(b.fill.particles <= 600);
     CHECK(b.fill.sleep == validated);
     if (validated) {
       const auto it = validated_dt.find(b.fill.aspect);
