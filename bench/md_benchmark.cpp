@@ -6,7 +6,8 @@
 // The last line is `particle_steps_per_second: <value>`.
 // --bed FILE: load the settled bed from FILE if it exists (no settling), else settle and save it
 // there, so two builds can be timed on the same bed (raw binary State in this program's own format).
-// The line before the last is the same rate by process CPU time (cpu_particle_steps_per_second).
+// The line before the last is the same rate by process CPU time (cpu_particle_steps_per_second),
+// before it `state_hash:`, a hash of the final state's bits. --scalar-kernels: the scalar pair kernel.
 #include <CLI/CLI.hpp>
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -91,6 +93,26 @@ bool load_bed(const std::string& path, md::State& s) {
   return true;
 }
 
+// FNV-1a (64 bit) over the bits of the final particle arrays and contacts: two runs on the same bed
+// print the same hash iff their results are bitwise the same (e.g. --scalar-kernels against the default).
+std::uint64_t state_hash(const md::System& sys) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto add = [&h](const void* data, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  };
+  md::State s = sys.state();
+  for (auto* v : arrays(s.particles)) add(v->data(), 8 * v->size());
+  for (const md::Contact& c : sys.contacts()) {
+    const double f[] = {c.nx, c.ny, c.cx, c.cy, c.overlap, c.normal_force, c.tangential_force, c.fx, c.fy,
+                        c.tangential_displacement, c.lambda, c.overlap_history};
+    const std::uint32_t ij[] = {static_cast<std::uint32_t>(c.kind), c.i, c.j};
+    add(ij, sizeof ij);
+    add(f, sizeof f);
+  }
+  return h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,6 +132,8 @@ int main(int argc, char** argv) {
   std::string law = "linear";
   app.add_option("--normal-law", law, "normal contact law (settling and timed steps): linear, hertz or walton_braun")
       ->check(CLI::IsMember({"linear", "hertz", "walton_braun"}));
+  bool scalar_kernels = false;
+  app.add_flag("--scalar-kernels", scalar_kernels, "the scalar pair kernel only (Options::wide_kernels = false)");
   std::string bed;
   app.add_option("--bed", bed, "settled-bed file: loaded if it exists (no settling), else written after settling");
   CLI11_PARSE(app, argc, argv);
@@ -122,6 +146,7 @@ int main(int argc, char** argv) {
 
     md::Options o;
     o.threads = threads;
+    o.wide_kernels = !scalar_kernels;
     o.normal_law = law == "hertz" ? md::NormalLaw::hertz : law == "walton_braun" ? md::NormalLaw::walton_braun : md::NormalLaw::linear;
     std::printf("shape: %s\naspect: %.17g\nparticles: %zu\nsilo_width_m: %.17g\nthreads: %d\nnormal_law: %s\n", shape.c_str(),
                 aspect, particles, width, threads, law.c_str());
@@ -184,6 +209,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(steps), secs,
                 static_cast<unsigned long long>(sys.neighbour_rebuilds() - rebuilds0), sys.contacts().size(),
                 sys.kinetic_energy() / static_cast<double>(particles));
+    std::printf("state_hash: %016llx\n", static_cast<unsigned long long>(state_hash(sys)));
     std::printf("cpu_particle_steps_per_second: %.6e\n", static_cast<double>(particles) * static_cast<double>(steps) / cpu);
     std::printf("particle_steps_per_second: %.6e\n", static_cast<double>(particles) * static_cast<double>(steps) / secs);
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@ add_library(janssen_md
   src/system.cpp
   src/neighbours.cpp
   src/forces.cpp
+  src/disk_kernel_wide.cpp
   src/activity.cpp
   src/integrate.cpp
   src/crystallinity.cpp

@@ -1,8 +1,10 @@
 // The force loop over the pairs, and contacts(): the contact forces of the last evaluation.
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
+#include "disk_kernel_wide.hpp"
 #include "force_kernels.hpp"
 
 namespace janssen::md {
@@ -30,6 +32,30 @@ void System::Impl::ellipse_pair_past_rejection(std::size_t k, double dt, double*
 template <class S>
 void System::Impl::pair_forces(double dt) {
   const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(active.size());
+  if constexpr (std::is_same_v<S, detail::DiskLinear>) {
+    if (wide_disk_kernel) {
+      // Four pairs per iteration, the last np % 4 by the scalar kernel: each pair writes its own
+      // records only, so the split does not change a bit.
+      const detail::DiskPairArrays d{pair_i.data(), pair_j.data(), p.x.data(), p.y.data(), p.a.data(),
+                                     p.vx.data(), p.vy.data(), p.omega.data(), spring.data(), pair_force.data(),
+                                     pair_view.data(), pair_touch.data(), laws.linear.stiffness,
+                                     laws.linear.damping, laws.linear.tangential_stiffness,
+                                     laws.linear.clamp_attractive, laws.pair_tangential.damping,
+                                     laws.pair_tangential.friction,
+                                     laws.pair_tangential.slip == TangentialSlip::reset_to_cap, dt};
+      const std::ptrdiff_t nq = np / 4, ntail = np - 4 * nq;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t c = 0; c < nq + ntail; ++c) {
+        if (c < nq) {
+          detail::disk_linear_pairs4_avx2(d, &active[static_cast<std::size_t>(4 * c)]);
+        } else {
+          const std::size_t k = active[static_cast<std::size_t>(4 * nq + (c - nq))];
+          pair_kernel<S>(k, dt, &spring[k], &hist[k], true);
+        }
+      }
+      return;
+    }
+  }
 #pragma omp for schedule(static)
   for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
     const std::size_t k = active[static_cast<std::size_t>(kk)];

@@ -114,6 +114,10 @@ struct System::Impl {
   std::vector<ContactView> wall_view;
   std::vector<std::uint32_t> wall_touch;
 
+  // configure(): pair_forces runs the AVX2 disk kernel (disk_kernel_wide.hpp): disks, linear law,
+  // Options::wide_kernels and a CPU with AVX2.
+  bool wide_disk_kernel = false;
+
   bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
 
   std::vector<double> thread_max;  // per-thread scratch, padded to 8 doubles against false sharing

@@ -60,6 +60,9 @@ struct Options {
   // Why both, and the time steps they suit: docs/md.md, "Sleeping particles".
   double wake_speed = 0.05;
   double wake_force_ratio = 0.2;
+  // Disks with the linear law: the pair loop four pairs at a time with AVX2 where the CPU has it
+  // (checked at run time); false: always the scalar kernel. The results are the same bits.
+  bool wide_kernels = true;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
   void validate() const;

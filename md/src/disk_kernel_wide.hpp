@@ -1,0 +1,35 @@
+#pragma once
+// The disk pair kernel of the linear law four pairs at a time (AVX2), private to janssen::md.
+// Each lane does the IEEE operations of pair_kernel<DiskLinear> (force_kernels.hpp) in its order
+// (no FMA: the function's target is AVX2 alone), so the records are the same bits as the scalar
+// kernel's; docs/md.md, "Disk kernel".
+#include <cstddef>
+#include <cstdint>
+
+#include "system_impl.hpp"
+
+namespace janssen::md::detail {
+
+// True when the CPU and the OS run AVX2 (checked once).
+bool cpu_has_avx2();
+
+// What the wide kernel reads and writes (System::Impl's arrays and the linear laws).
+struct DiskPairArrays {
+  const std::uint32_t *pair_i, *pair_j;
+  const double *x, *y, *a, *vx, *vy, *omega;
+  double* spring;
+  PairForce* force;
+  ContactView* view;
+  std::uint32_t* touch;
+  double k, nu, kt;             // LinearNormalLaw stiffness, damping, tangential_stiffness
+  bool clamp;                   // LinearNormalLaw clamp_attractive
+  double gamma, mu;             // TangentialLaw damping, friction
+  bool reset;                   // TangentialSlip::reset_to_cap
+  double dt;
+};
+
+// The pairs active[0..3] (distinct), as pair_kernel<DiskLinear>(k, dt, &spring[k], &hist[k], true).
+// Call only when cpu_has_avx2().
+void disk_linear_pairs4_avx2(const DiskPairArrays& d, const std::uint32_t* active);
+
+}  // namespace janssen::md::detail
