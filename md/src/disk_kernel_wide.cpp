@@ -29,34 +29,42 @@ __attribute__((target("avx2"))) inline __m256d abs(__m256d v) { return _mm256_an
 __attribute__((target("avx2"))) inline __m256d gather(const double* base, __m128i index) {
   return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, index, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
 }
-__attribute__((target("avx2"))) inline __m128i gather(const std::uint32_t* base, __m128i index) {
-  return _mm_mask_i32gather_epi32(_mm_setzero_si128(), reinterpret_cast<const int*>(base), index, _mm_set1_epi32(-1), 4);
+// The first three columns of the rows q[0..3]: c0 = (rows[q[0]].v[0], ..., rows[q[3]].v[0]), ...
+__attribute__((target("avx2"), always_inline)) inline void columns(const Row4* rows, const std::uint32_t* q, __m256d& c0,
+                                                                    __m256d& c1, __m256d& c2) {
+  const __m256d r0 = _mm256_load_pd(rows[q[0]].v), r1 = _mm256_load_pd(rows[q[1]].v);
+  const __m256d r2 = _mm256_load_pd(rows[q[2]].v), r3 = _mm256_load_pd(rows[q[3]].v);
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // c0 c0 c2 c2, c1 c1 c3 c3
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  c0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  c1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
 }
-}  // namespace
 
-__attribute__((target("avx2"))) void disk_linear_pairs4_avx2(const DiskPairArrays& d, const std::uint32_t* active) {
+// Four pairs active[0..3]; a pair may appear more than once (the same inputs give the same records).
+__attribute__((target("avx2"), always_inline)) inline void pairs4(const DiskPairArrays& d, const std::uint32_t* active) {
   const __m128i kv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(active));
   const std::uint32_t k0 = active[0];
   const __m128i run = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k0)), _mm_setr_epi32(0, 1, 2, 3));
   const bool contiguous = _mm_movemask_epi8(_mm_cmpeq_epi32(kv, run)) == 0xffff;
-  __m128i iv, jv;
   __m256d xi_s;  // the springs
   if (contiguous) {
-    iv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(d.pair_i + k0));
-    jv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(d.pair_j + k0));
     xi_s = _mm256_loadu_pd(d.spring + k0);
   } else {
-    iv = gather(d.pair_i, kv);
-    jv = gather(d.pair_j, kv);
     xi_s = gather(d.spring, kv);
+  }
+  std::uint32_t i[4], j[4];
+  for (int l = 0; l < 4; ++l) {
+    i[l] = d.pair_i[active[l]];
+    j[l] = d.pair_j[active[l]];
   }
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
   const __m256d sign = _mm256_set1_pd(-0.0);
 
   // disk_disk_contact
-  const __m256d xi = gather(d.x, iv), yi = gather(d.y, iv);
-  const __m256d xj = gather(d.x, jv), yj = gather(d.y, jv);
-  const __m256d ai = gather(d.a, iv), aj = gather(d.a, jv);
+  __m256d xi, yi, ai, xj, yj, aj, vxi, vyi, omi, vxj, vyj, omj;
+  columns(d.pos, i, xi, yi, ai);
+  columns(d.pos, j, xj, yj, aj);
   const __m256d rx = _mm256_sub_pd(xj, xi), ry = _mm256_sub_pd(yj, yi);
   const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)), rs = _mm256_add_pd(ai, aj);
   const __m256d apart = _mm256_or_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(rs, rs), _CMP_GE_OQ),
@@ -72,9 +80,8 @@ __attribute__((target("avx2"))) void disk_linear_pairs4_avx2(const DiskPairArray
   // pair_force_from
   const __m256d rix = _mm256_sub_pd(cx, xi), riy = _mm256_sub_pd(cy, yi);
   const __m256d rjx = _mm256_sub_pd(cx, xj), rjy = _mm256_sub_pd(cy, yj);
-  const __m256d vxi = gather(d.vx, iv), vyi = gather(d.vy, iv);
-  const __m256d vxj = gather(d.vx, jv), vyj = gather(d.vy, jv);
-  const __m256d omi = gather(d.omega, iv), omj = gather(d.omega, jv);
+  columns(d.vel, i, vxi, vyi, omi);
+  columns(d.vel, j, vxj, vyj, omj);
   const __m256d dvx = _mm256_sub_pd(_mm256_sub_pd(vxi, _mm256_mul_pd(omi, riy)), _mm256_sub_pd(vxj, _mm256_mul_pd(omj, rjy)));
   const __m256d dvy = _mm256_sub_pd(_mm256_add_pd(vyi, _mm256_mul_pd(omi, rix)), _mm256_add_pd(vyj, _mm256_mul_pd(omj, rjx)));
   const __m256d vn = _mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny));
@@ -90,7 +97,7 @@ __attribute__((target("avx2"))) void disk_linear_pairs4_avx2(const DiskPairArray
   const __m256d within = _mm256_cmp_pd(abs(trial), cap, _CMP_LE_OQ);
   const __m256d capped = _mm256_or_pd(abs(cap), _mm256_and_pd(sign, trial));  // copysign(cap, trial)
   const __m256d ft = _mm256_blendv_pd(capped, trial, within);
-  if (d.reset && d.kt > 0.0)
+  if (d.reset && d.kt > 0.0 && _mm256_movemask_pd(within) != 0xf)
     xi_s = _mm256_blendv_pd(_mm256_div_pd(neg(_mm256_add_pd(ft, _mm256_mul_pd(gamma, vt))), kt), xi_s, within);
   const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(neg(fn), nx), _mm256_mul_pd(ft, ny));
   const __m256d fy = _mm256_add_pd(_mm256_mul_pd(neg(fn), ny), _mm256_mul_pd(ft, nx));
@@ -115,24 +122,50 @@ __attribute__((target("avx2"))) void disk_linear_pairs4_avx2(const DiskPairArray
     if (!contiguous) d.spring[active[l]] = s[l];
     d.touch[active[l]] = static_cast<std::uint32_t>((touching >> l) & 1);
   }
-  if (touching == 0) return;
-  alignas(32) double v[7][4];
-  _mm256_store_pd(v[0], nx);
-  _mm256_store_pd(v[1], ny);
-  _mm256_store_pd(v[2], cx);
-  _mm256_store_pd(v[3], cy);
-  _mm256_store_pd(v[4], overlap);
-  _mm256_store_pd(v[5], fn);
-  _mm256_store_pd(v[6], ft);
-  for (int l = 0; l < 4; ++l)
-    if ((touching >> l) & 1) d.view[active[l]] = ContactView{v[0][l], v[1][l], v[2][l], v[3][l], v[4][l], v[5][l], v[6][l]};
+  // Views of touching pairs; the lanes apart write theirs to a sink (no branch on touching).
+  ContactView sink;
+  ContactView* dst[4];
+  for (int l = 0; l < 4; ++l) {  // select by a mask: GCC turns the ternary into an unpredictable branch
+    const std::uintptr_t to = reinterpret_cast<std::uintptr_t>(&d.view[active[l]]);
+    const std::uintptr_t away = reinterpret_cast<std::uintptr_t>(&sink);
+    const std::uintptr_t m = 0u - static_cast<std::uintptr_t>((touching >> l) & 1);
+    dst[l] = reinterpret_cast<ContactView*>(away ^ ((to ^ away) & m));
+  }
+  const __m256d u0 = _mm256_unpacklo_pd(nx, ny), u1 = _mm256_unpackhi_pd(nx, ny);  // nx0 ny0 nx2 ny2, nx1 ny1 nx3 ny3
+  const __m256d u2 = _mm256_unpacklo_pd(cx, cy), u3 = _mm256_unpackhi_pd(cx, cy);
+  const __m256d w0 = _mm256_unpacklo_pd(overlap, fn), w1 = _mm256_unpackhi_pd(overlap, fn);  // ov0 fn0 ov2 fn2, ...
+  static_assert(sizeof(ContactView) == 7 * sizeof(double), "ContactView is seven doubles");
+  alignas(32) double fts[4];
+  _mm256_store_pd(fts, ft);
+  const __m256d row[4] = {_mm256_permute2f128_pd(u0, u2, 0x20), _mm256_permute2f128_pd(u1, u3, 0x20),
+                          _mm256_permute2f128_pd(u0, u2, 0x31), _mm256_permute2f128_pd(u1, u3, 0x31)};
+  const __m128d tail[4] = {_mm256_castpd256_pd128(w0), _mm256_castpd256_pd128(w1), _mm256_extractf128_pd(w0, 1),
+                           _mm256_extractf128_pd(w1, 1)};
+  for (int l = 0; l < 4; ++l) {
+    double* o = &dst[l]->nx;
+    _mm256_storeu_pd(o, row[l]);      // nx ny cx cy
+    _mm_storeu_pd(o + 4, tail[l]);    // overlap fn
+    o[6] = fts[l];                    // ft
+  }
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) void disk_linear_pairs_avx2(const DiskPairArrays& d, const std::uint32_t* active,
+                                                            std::size_t count) {
+  std::size_t c = 0;
+  for (; c + 4 <= count; c += 4) pairs4(d, active + c);
+  if (c == count) return;
+  std::uint32_t last[4];
+  for (std::size_t l = 0; l < 4; ++l) last[l] = active[c + l < count ? c + l : count - 1];
+  pairs4(d, last);
 }
 
 #else
 
 bool cpu_has_avx2() { return false; }
-void disk_linear_pairs4_avx2(const DiskPairArrays&, const std::uint32_t*) {
-  throw std::logic_error("janssen::md: disk_linear_pairs4_avx2 called on a build without the AVX2 kernel");
+void disk_linear_pairs_avx2(const DiskPairArrays&, const std::uint32_t*, std::size_t) {
+  throw std::logic_error("janssen::md: disk_linear_pairs_avx2 called on a build without the AVX2 kernel");
 }
 
 #endif

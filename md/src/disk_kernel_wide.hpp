@@ -16,7 +16,7 @@ bool cpu_has_avx2();
 // What the wide kernel reads and writes (System::Impl's arrays and the linear laws).
 struct DiskPairArrays {
   const std::uint32_t *pair_i, *pair_j;
-  const double *x, *y, *a, *vx, *vy, *omega;
+  const Row4 *pos, *vel;  // System::Impl::wide_pos, wide_vel
   double* spring;
   PairForce* force;
   ContactView* view;
@@ -28,8 +28,8 @@ struct DiskPairArrays {
   double dt;
 };
 
-// The pairs active[0..3] (distinct), as pair_kernel<DiskLinear>(k, dt, &spring[k], &hist[k], true).
-// Call only when cpu_has_avx2().
-void disk_linear_pairs4_avx2(const DiskPairArrays& d, const std::uint32_t* active);
+// The pairs active[0..count) (distinct), each as pair_kernel<DiskLinear>(k, dt, &spring[k], &hist[k],
+// true), four at a time. Call only when cpu_has_avx2().
+void disk_linear_pairs_avx2(const DiskPairArrays& d, const std::uint32_t* active, std::size_t count);
 
 }  // namespace janssen::md::detail

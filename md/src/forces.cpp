@@ -1,4 +1,5 @@
 // The force loop over the pairs, and contacts(): the contact forces of the last evaluation.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -34,25 +35,20 @@ void System::Impl::pair_forces(double dt) {
   const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(active.size());
   if constexpr (std::is_same_v<S, detail::DiskLinear>) {
     if (wide_disk_kernel) {
-      // Four pairs per iteration, the last np % 4 by the scalar kernel: each pair writes its own
-      // records only, so the split does not change a bit.
-      const detail::DiskPairArrays d{pair_i.data(), pair_j.data(), p.x.data(), p.y.data(), p.a.data(),
-                                     p.vx.data(), p.vy.data(), p.omega.data(), spring.data(), pair_force.data(),
+      // Blocks of B pairs, four at a time: each pair writes its own records only, so neither the
+      // split nor the order changes a bit.
+      const detail::DiskPairArrays d{pair_i.data(), pair_j.data(), wide_pos.data(), wide_vel.data(), spring.data(), pair_force.data(),
                                      pair_view.data(), pair_touch.data(), laws.linear.stiffness,
                                      laws.linear.damping, laws.linear.tangential_stiffness,
                                      laws.linear.clamp_attractive, laws.pair_tangential.damping,
                                      laws.pair_tangential.friction,
                                      laws.pair_tangential.slip == TangentialSlip::reset_to_cap, dt};
-      const std::ptrdiff_t nq = np / 4, ntail = np - 4 * nq;
+      constexpr std::ptrdiff_t B = 64;  // pairs per call
+      const std::ptrdiff_t nb = (np + B - 1) / B;
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t c = 0; c < nq + ntail; ++c) {
-        if (c < nq) {
-          detail::disk_linear_pairs4_avx2(d, &active[static_cast<std::size_t>(4 * c)]);
-        } else {
-          const std::size_t k = active[static_cast<std::size_t>(4 * nq + (c - nq))];
-          pair_kernel<S>(k, dt, &spring[k], &hist[k], true);
-        }
-      }
+      for (std::ptrdiff_t b = 0; b < nb; ++b)
+        detail::disk_linear_pairs_avx2(d, &active[static_cast<std::size_t>(b * B)],
+                                       static_cast<std::size_t>(std::min(B, np - b * B)));
       return;
     }
   }

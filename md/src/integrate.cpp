@@ -30,6 +30,8 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
     p.angle[q] += p.omega[q] * dt;
     const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
     my_max = std::max(my_max, dx * dx + dy * dy);
+    if constexpr (!S::is_ellipse)
+      if (wide_disk_kernel) set_wide_rows(q);
   };
   if constexpr (S::is_ellipse) {
     constexpr int B = kShapeBlock;
@@ -97,8 +99,16 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
       const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
       my_max = std::max(my_max, dx * dx + dy * dy);
     }
+    if constexpr (!S::is_ellipse)
+      if (wide_disk_kernel) set_wide_rows(q);
   }
   // implicit barrier: forces and thread_max complete before the next step reads them
+}
+
+void System::Impl::fill_wide_rows() {
+  wide_pos.resize(p.size());
+  wide_vel.resize(p.size());
+  for (std::size_t q = 0; q < p.size(); ++q) set_wide_rows(q);
 }
 
 double System::Impl::thread_max_disp2(int nthreads) const {
@@ -127,6 +137,7 @@ void System::Impl::run(std::uint64_t nsteps) {
   if (!neighbours_valid) rebuild();
   if (!activity_valid) refresh_activity<S>();
   else if (!activity_changes.empty()) update_activity<S>();
+  if (wide_disk_kernel) fill_wide_rows();
   // Team size from the awake count at entry (Options::min_awake_per_thread): a few barriers per step
   // cost more than the work of a small awake set. Results do not depend on it.
   int nthreads = options.threads;

@@ -58,6 +58,11 @@ using EllipseWaltonBraun = Kernel<EllipseShape, NormalLaw::walton_braun>;
   X(detail::DiskLinear) X(detail::DiskHertz) X(detail::DiskWaltonBraun) X(detail::EllipseLinear) \
       X(detail::EllipseHertz) X(detail::EllipseWaltonBraun)
 
+// Four doubles on a 32-byte boundary (the wide disk kernel's particle rows).
+struct alignas(32) Row4 {
+  double v[4];
+};
+
 // Per-pair result of the force loop: force on i and the torques on i and j.
 struct PairForce {
   double fx, fy, ti, tj;
@@ -117,6 +122,13 @@ struct System::Impl {
   // configure(): pair_forces runs the AVX2 disk kernel (disk_kernel_wide.hpp): disks, linear law,
   // Options::wide_kernels and a CPU with AVX2.
   bool wide_disk_kernel = false;
+  // Copies for the wide kernel, kept by run() while wide_disk_kernel: (x, y, a, 0) and (vx, vy, omega, 0).
+  std::vector<detail::Row4> wide_pos, wide_vel;
+  void fill_wide_rows();
+  void set_wide_rows(std::size_t q) {
+    wide_pos[q] = detail::Row4{{p.x[q], p.y[q], p.a[q], 0.0}};
+    wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+  }
 
   bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
 
