@@ -69,7 +69,10 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
     const std::size_t q = awake[static_cast<std::size_t>(qq)];
     double fx, fy, t;
-    particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, nw ? &wall_hist[q * nw] : nullptr, fx, fy, t);
+    if (wall_far[q])  // its walls would write the clear records they hold and add nothing
+      gather_pair_forces(q, fx, fy, t);
+    else
+      particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, nw ? &wall_hist[q * nw] : nullptr, fx, fy, t);
     p.fx[q] = fx;
     p.fy[q] = fy;
     p.torque[q] = t;
@@ -138,6 +141,7 @@ void System::Impl::run(std::uint64_t nsteps) {
   if (!activity_valid) refresh_activity<S>();
   else if (!activity_changes.empty()) update_activity<S>();
   if (wide_disk_kernel) fill_wide_rows();
+  if (wall_far_stale) mark_far_walls();
   // Team size from the awake count at entry (Options::min_awake_per_thread): a few barriers per step
   // cost more than the work of a small awake set. Results do not depend on it.
   int nthreads = options.threads;
@@ -164,6 +168,7 @@ void System::Impl::run(std::uint64_t nsteps) {
         {
           rebuild();
           refresh_activity<S>();
+          mark_far_walls();
         }
       }
       pair_forces<S>(dt);

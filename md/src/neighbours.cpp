@@ -37,7 +37,25 @@ void System::Impl::rebuild() {
   build_skin = options.neighbour_skin;
   max_disp2 = 0;
   neighbours_valid = true;
+  wall_far_stale = true;
   ++rebuilds;
+}
+
+void System::Impl::mark_far_walls() {
+  const std::size_t n = p.size(), nw = walls.size();
+  const double skin = build_skin;
+  const auto clear = [](double v) { return v == 0.0 && !std::signbit(v); };  // +0.0, as the kernels write
+  wall_far.assign(n, 0);
+  for (std::size_t q = 0; q < n; ++q) {
+    bool far = true;
+    for (std::size_t w = 0; w < nw && far; ++w) {
+      const std::size_t slot = q * nw + w;
+      const double dist = walls[w].nx * x_build[q] + walls[w].ny * y_build[q] - walls[w].offset;
+      far = dist >= p.a[q] + skin && clear(wall_spring[slot]) && clear(wall_hist[slot]) && wall_touch[slot] == 0;
+    }
+    wall_far[q] = far ? 1 : 0;
+  }
+  wall_far_stale = false;
 }
 
 // The cell list of every particle, cells of side h >= 2 max a + skin (the longest cutoff): sc_cell_of,

@@ -130,6 +130,13 @@ struct System::Impl {
     wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
   }
 
+  // Particles that touch no wall before the next rebuild: every wall at least a + skin away at the
+  // build positions (a particle moves at most skin/2 between rebuilds) and their wall records clear
+  // (+0.0, not touching), so that forces_and_kick may skip their walls. Marked by run() after a rebuild.
+  std::vector<std::uint8_t> wall_far;
+  bool wall_far_stale = true;
+  void mark_far_walls();
+
   bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
 
   std::vector<double> thread_max;  // per-thread scratch, padded to 8 doubles against false sharing
