@@ -91,6 +91,41 @@ inline void System::Impl::gather_pair_forces(std::size_t q, double& fx_out, doub
   t_out = t;
 }
 
+// gather_pair_forces, the same bits: the slots of gather_slots first (padded), then any further pairs.
+inline void System::Impl::gather_pair_forces_padded(std::size_t q, double& fx_out, double& fy_out,
+                                                    double& t_out) const {
+  double fx = 0, fy = 0, t = 0;
+  const std::uint32_t* slot = &gather_slots[q * 2 * kGatherSlots];
+  for (std::uint32_t s = 0; s < kGatherSlots; ++s) {
+    const PairForce& f = pair_force[slot[s]];
+    fx -= f.fx;
+    fy -= f.fy;
+    t += f.tj;
+  }
+  for (std::uint32_t r = rev_start[q] + kGatherSlots; r < rev_start[q + 1]; ++r) {
+    const PairForce& f = pair_force[rev_pair[r]];
+    fx -= f.fx;
+    fy -= f.fy;
+    t += f.tj;
+  }
+  for (std::uint32_t s = 0; s < kGatherSlots; ++s) {
+    const PairForce& f = pair_force[slot[kGatherSlots + s]];
+    fx += f.fx;
+    fy += f.fy;
+    t += f.ti;
+  }
+  for (std::uint32_t k = start[q] + kGatherSlots; k < start[q + 1]; ++k) {
+    const PairForce& f = pair_force[k];
+    fx += f.fx;
+    fy += f.fy;
+    t += f.ti;
+  }
+  fy -= p.mass[q] * material.gravity;
+  fx_out = fx;
+  fy_out = fy;
+  t_out = t;
+}
+
 // Sum of the forces on particle q in canonical order: pairs with partners below q (ascending),
 // pairs with partners above q (ascending), gravity, walls by id.
 template <class S>
@@ -98,6 +133,16 @@ inline void System::Impl::particle_forces(std::size_t q, double dt, double* wall
                                           double& fx_out, double& fy_out, double& t_out) {
   double fx, fy, t;
   gather_pair_forces(q, fx, fy, t);
+  add_wall_forces<S>(q, dt, wall_spring_q, wall_hist_q, fx, fy, t);
+  fx_out = fx;
+  fy_out = fy;
+  t_out = t;
+}
+
+// The walls by id added to (fx, fy, t), their records updated.
+template <class S>
+inline void System::Impl::add_wall_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q,
+                                          double& fx, double& fy, double& t) {
   const std::size_t nw = walls.size();
   for (std::size_t w = 0; w < nw; ++w) {
     const std::size_t slot = q * nw + w;
@@ -128,9 +173,6 @@ inline void System::Impl::particle_forces(std::size_t q, double dt, double* wall
     wall_view[slot] = ContactView{g.nx, g.ny, g.cx, g.cy, g.overlap, fn, ft};
     wall_touch[slot] = 1;
   }
-  fx_out = fx;
-  fy_out = fy;
-  t_out = t;
 }
 
 // Net force on q from the stored pair forces (fresh or frozen), gravity and the wall views, in

@@ -68,11 +68,10 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
     const std::size_t q = awake[static_cast<std::size_t>(qq)];
+    // particle_forces; the walls of a wall_far particle would write the clear records they hold and add nothing
     double fx, fy, t;
-    if (wall_far[q])  // its walls would write the clear records they hold and add nothing
-      gather_pair_forces(q, fx, fy, t);
-    else
-      particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, nw ? &wall_hist[q * nw] : nullptr, fx, fy, t);
+    gather_pair_forces_padded(q, fx, fy, t);
+    if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
     p.fx[q] = fx;
     p.fy[q] = fy;
     p.torque[q] = t;

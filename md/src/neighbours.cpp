@@ -278,6 +278,20 @@ void System::Impl::index_partners() {
   rev_pair.resize(np);
   std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
   for (std::size_t k = 0; k < np; ++k) rev_pair[fill[pair_j[k]]++] = static_cast<std::uint32_t>(k);
+  // Padding records after the pairs: x - (+0) = x and x + (-0) = x for every double x.
+  pair_force.resize(np);
+  pair_force.push_back(PairForce{0.0, 0.0, 0.0, -0.0});    // np: a partner below (fx, fy subtracted, tj added)
+  pair_force.push_back(PairForce{-0.0, -0.0, -0.0, 0.0});  // np + 1: a partner above (fx, fy, ti added)
+  const auto pad_below = static_cast<std::uint32_t>(np), pad_above = static_cast<std::uint32_t>(np + 1);
+  gather_slots.resize(n * 2 * kGatherSlots);
+  for (std::size_t q = 0; q < n; ++q) {
+    std::uint32_t* slot = &gather_slots[q * 2 * kGatherSlots];
+    for (std::uint32_t s = 0; s < kGatherSlots; ++s) {
+      const std::uint32_t r = rev_start[q] + s, k = start[q] + s;
+      slot[s] = r < rev_start[q + 1] ? rev_pair[r] : pad_below;
+      slot[kGatherSlots + s] = k < start[q + 1] ? k : pad_above;
+    }
+  }
 }
 
 }  // namespace janssen::md

@@ -110,6 +110,12 @@ struct System::Impl {
   std::vector<ContactView> pair_view;
   std::vector<std::uint32_t> pair_touch;  // not char: char stores alias everything
   std::vector<std::uint32_t> rev_start, rev_pair;  // pairs (k) where particle is j, sorted by i
+  // Per particle q, 2 kGatherSlots pair indices: its first kGatherSlots pairs with partners below
+  // (rev_pair order), then above (start order), padded with the records pair_force[np] (below) and
+  // pair_force[np + 1] (above), whose terms leave a sum unchanged: gather_pair_forces_padded sums
+  // a fixed count without a loop exit to mispredict.
+  static constexpr std::uint32_t kGatherSlots = 4;
+  std::vector<std::uint32_t> gather_slots;
   std::vector<double> x_build, y_build;
   double max_disp2 = 0;  // of the last drift, relative to the build positions
 
@@ -231,6 +237,11 @@ struct System::Impl {
                                                 double* hist_k);
   JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces(std::size_t q, double& fx_out, double& fy_out,
                                                    double& t_out) const;
+  JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces_padded(std::size_t q, double& fx_out, double& fy_out,
+                                                          double& t_out) const;
+  template <class S>
+  JANSSEN_MD_ALWAYS_INLINE void add_wall_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q,
+                                                double& fx, double& fy, double& t);
   template <class S>
   void particle_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q, double& fx_out,
                        double& fy_out, double& t_out);
