@@ -161,9 +161,55 @@ __attribute__((target("avx2"))) void disk_linear_pairs_avx2(const DiskPairArrays
   pairs4(d, last);
 }
 
+__attribute__((target("avx2"))) double disk_kick_drift_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4,
+                                                            double my_max) {
+  const __m256d dt = _mm256_set1_pd(m.dt), half = _mm256_set1_pd(m.half), zero = _mm256_setzero_pd();
+  __m256d mx = _mm256_set1_pd(my_max);
+  for (std::size_t c = 0; c < n4; ++c) {
+    const std::size_t q = q0 + 4 * c;
+    const __m256d im = _mm256_div_pd(half, _mm256_loadu_pd(m.mass + q));
+    const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(m.vx + q), _mm256_mul_pd(_mm256_loadu_pd(m.fx + q), im));
+    const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(m.vy + q), _mm256_mul_pd(_mm256_loadu_pd(m.fy + q), im));
+    const __m256d om = _mm256_add_pd(_mm256_loadu_pd(m.omega + q),
+                                     _mm256_mul_pd(_mm256_loadu_pd(m.torque + q),
+                                                   _mm256_div_pd(half, _mm256_loadu_pd(m.inertia + q))));
+    const __m256d x = _mm256_add_pd(_mm256_loadu_pd(m.x + q), _mm256_mul_pd(vx, dt));
+    const __m256d y = _mm256_add_pd(_mm256_loadu_pd(m.y + q), _mm256_mul_pd(vy, dt));
+    _mm256_storeu_pd(m.vx + q, vx);
+    _mm256_storeu_pd(m.vy + q, vy);
+    _mm256_storeu_pd(m.omega + q, om);
+    _mm256_storeu_pd(m.x + q, x);
+    _mm256_storeu_pd(m.y + q, y);
+    _mm256_storeu_pd(m.angle + q, _mm256_add_pd(_mm256_loadu_pd(m.angle + q), _mm256_mul_pd(om, dt)));
+    const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(m.x_build + q));
+    const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(m.y_build + q));
+    // std::max(my_max, d2): the running value unless d2 is larger (a NaN d2 is skipped)
+    mx = _mm256_max_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), mx);
+    // rows: (x, y) into pos, (vx, vy, omega, 0) into vel
+    const __m256d xy02 = _mm256_unpacklo_pd(x, y), xy13 = _mm256_unpackhi_pd(x, y);
+    _mm_storeu_pd(m.pos[q].v, _mm256_castpd256_pd128(xy02));
+    _mm_storeu_pd(m.pos[q + 1].v, _mm256_castpd256_pd128(xy13));
+    _mm_storeu_pd(m.pos[q + 2].v, _mm256_extractf128_pd(xy02, 1));
+    _mm_storeu_pd(m.pos[q + 3].v, _mm256_extractf128_pd(xy13, 1));
+    const __m256d t0 = _mm256_unpacklo_pd(vx, vy), t1 = _mm256_unpackhi_pd(vx, vy);
+    const __m256d t2 = _mm256_unpacklo_pd(om, zero), t3 = _mm256_unpackhi_pd(om, zero);
+    _mm256_store_pd(m.vel[q].v, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_store_pd(m.vel[q + 1].v, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_store_pd(m.vel[q + 2].v, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_store_pd(m.vel[q + 3].v, _mm256_permute2f128_pd(t1, t3, 0x31));
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, mx);
+  for (const double v : lanes) my_max = my_max < v ? v : my_max;
+  return my_max;
+}
+
 #else
 
 bool cpu_has_avx2() { return false; }
+double disk_kick_drift_avx2(const DiskMoveArrays&, std::size_t, std::size_t, double) {
+  throw std::logic_error("janssen::md: disk_kick_drift_avx2 called on a build without the AVX2 kernel");
+}
 void disk_linear_pairs_avx2(const DiskPairArrays&, const std::uint32_t*, std::size_t) {
   throw std::logic_error("janssen::md: disk_linear_pairs_avx2 called on a build without the AVX2 kernel");
 }

@@ -32,4 +32,17 @@ struct DiskPairArrays {
 // true), four at a time. Call only when cpu_has_avx2().
 void disk_linear_pairs_avx2(const DiskPairArrays& d, const std::uint32_t* active, std::size_t count);
 
+// Velocity Verlet's first half on disks (kick_drift): what it reads and writes.
+struct DiskMoveArrays {
+  double *x, *y, *angle, *vx, *vy, *omega;
+  const double *fx, *fy, *torque, *mass, *inertia, *x_build, *y_build;
+  Row4 *pos, *vel;  // System::Impl::wide_pos, wide_vel
+  double dt, half;
+};
+
+// kick_drift's move on the particles q0 .. q0 + 4 n4 - 1, four at a time with the scalar code's
+// operations; returns the largest of my_max and their squared drifts from the build positions.
+// Call only when cpu_has_avx2().
+double disk_kick_drift_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4, double my_max);
+
 }  // namespace janssen::md::detail

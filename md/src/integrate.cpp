@@ -9,6 +9,7 @@
 
 #include <omp.h>
 
+#include "disk_kernel_wide.hpp"
 #include "force_kernels.hpp"
 
 namespace janssen::md {
@@ -31,8 +32,39 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
     const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
     my_max = std::max(my_max, dx * dx + dy * dy);
     if constexpr (!S::is_ellipse)
-      if (wide_disk_kernel) set_wide_rows(q);
+      if (wide_disk_kernel) {
+        wide_pos[q].v[0] = p.x[q];
+        wide_pos[q].v[1] = p.y[q];
+        wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+      }
   };
+  if constexpr (!S::is_ellipse) {
+    if (wide_disk_kernel) {
+      // Blocks of B awake entries; a block of consecutive particles moves four at a time
+      // (disk_kick_drift_avx2, the same operations per particle), any other one by move.
+      const detail::DiskMoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(),
+                                     p.omega.data(), p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(),
+                                     p.inertia.data(), x_build.data(), y_build.data(), wide_pos.data(),
+                                     wide_vel.data(), dt, half};
+      constexpr std::ptrdiff_t B = 64;
+      const std::ptrdiff_t nblocks = (na + B - 1) / B;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
+        const std::size_t first = static_cast<std::size_t>(blk * B);
+        const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
+        const std::uint32_t q0 = awake[first];
+        bool consecutive = true;
+        for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
+        std::size_t done = 0;
+        if (consecutive) {
+          done = count / 4 * 4;
+          my_max = detail::disk_kick_drift_avx2(m, q0, count / 4, my_max);
+        }
+        for (std::size_t l = done; l < count; ++l) move(awake[first + l]);
+      }
+      return;
+    }
+  }
   if constexpr (S::is_ellipse) {
     constexpr int B = kShapeBlock;
     const std::ptrdiff_t nblocks = (na + B - 1) / B;
@@ -102,7 +134,7 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
       my_max = std::max(my_max, dx * dx + dy * dy);
     }
     if constexpr (!S::is_ellipse)
-      if (wide_disk_kernel) set_wide_rows(q);
+      if (wide_disk_kernel) wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
   }
   // implicit barrier: forces and thread_max complete before the next step reads them
 }
