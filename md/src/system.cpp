@@ -128,6 +128,8 @@ double pair_contact_time(const Material& material, double a, double b, const Opt
   return detail::contact_time(material, make_contact_laws(material, options), a, b);
 }
 
+bool wide_kernels_supported() { return detail::cpu_has_avx2(); }
+
 double pair_stable_time_step(const Material& material, double a, double b, const Options& options) {
   material.validate();
   return detail::stable_time_step(material, make_contact_laws(material, options), a, b);

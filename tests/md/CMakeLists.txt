@@ -4,5 +4,6 @@ janssen_add_catch_test(test_md
   LIBS janssen::md janssen_random123 OpenMP::OpenMP_CXX
   LABELS md)
 janssen_add_catch_test(test_md_sleep SOURCES test_md_sleep.cpp LIBS janssen::md janssen_random123 LABELS md)
+janssen_add_catch_test(test_md_wide SOURCES test_md_wide.cpp LIBS janssen::md janssen_random123 LABELS md)
 janssen_add_catch_test(test_md_wall_shear SOURCES test_md_wall_shear.cpp LIBS janssen::md LABELS md)
 janssen_add_catch_test(test_crystallinity SOURCES test_crystallinity.cpp LIBS janssen::md LABELS md)

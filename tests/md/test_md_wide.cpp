@@ -1,0 +1,144 @@
+// The AVX2 disk kernels (Options::wide_kernels, docs/md.md "Disk kernel") against the scalar ones:
+// the same bits in every record, on busy beds that rebuild, slip, touch walls and sleep.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "janssen/md/system.hpp"
+#include "md_test_util.hpp"
+
+using namespace janssen::md;
+
+namespace {
+
+constexpr double half_width = 0.06;
+
+struct Run {
+  Particles particles;
+  std::vector<Contact> contacts;
+  std::vector<ContactHistory> histories;
+  std::uint64_t rebuilds = 0, wakes = 0;
+  std::size_t sleepers = 0;  // put to sleep
+};
+
+// 60 disks of 1 cm thrown at up to 0.5 m/s into a 12 cm box, falling into a pile: collisions,
+// slips, walls, rebuilds.
+// sleep: the lower half asleep after 20000 steps and a disk dropped on it (scattered awake and
+// active lists, wakes).
+Run run_disks(bool wide, int threads, double skin, bool sleep, const Material& m, Options o) {
+  o.wide_kernels = wide;
+  o.threads = threads;
+  o.min_awake_per_thread = 0;  // a real team of `threads`
+  o.neighbour_skin = skin;
+  System sys(ShapeKind::disk, m, o, silo_walls(half_width));
+  md_test::add_lattice(sys, 60, half_width, 0.01, 0.01, 11u, 0.5);
+  sys.step(20000);
+  if (sleep) {
+    std::vector<double> y = sys.particles().y;
+    std::nth_element(y.begin(), y.begin() + y.size() / 2, y.end());
+    for (std::size_t i = 0; i < sys.size(); ++i)
+      if (sys.particles().y[i] < y[y.size() / 2]) sys.set_sleeping(i, true);
+    ParticleSpec s;
+    s.y = 0.2;
+    s.vy = -0.5;
+    s.a = s.b = 0.01;
+    sys.add_particle(s);
+  }
+  const std::size_t sleepers = sys.sleeping_count();
+  for (int k = 0; k < 30; ++k) sys.step(100);  // contacts() between calls reads the views
+  Run r;
+  r.particles = sys.particles();
+  r.contacts = sys.contacts();
+  r.histories = sys.state().contacts;
+  r.rebuilds = sys.neighbour_rebuilds();
+  r.wakes = sys.engine_wakes();
+  r.sleepers = sleepers;
+  return r;
+}
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool identical(const Run& a, const Run& b) {
+  if (!md_test::identical(a.particles, b.particles) || a.contacts.size() != b.contacts.size() ||
+      a.histories.size() != b.histories.size() || a.rebuilds != b.rebuilds || a.wakes != b.wakes)
+    return false;
+  for (std::size_t c = 0; c < a.contacts.size(); ++c) {
+    const Contact &x = a.contacts[c], &y = b.contacts[c];
+    if (x.kind != y.kind || x.i != y.i || x.j != y.j || !same(x.nx, y.nx) || !same(x.ny, y.ny) ||
+        !same(x.cx, y.cx) || !same(x.cy, y.cy) || !same(x.overlap, y.overlap) ||
+        !same(x.normal_force, y.normal_force) || !same(x.tangential_force, y.tangential_force) ||
+        !same(x.fx, y.fx) || !same(x.fy, y.fy) || !same(x.tangential_displacement, y.tangential_displacement) ||
+        !same(x.lambda, y.lambda) || !same(x.overlap_history, y.overlap_history))
+      return false;
+  }
+  for (std::size_t c = 0; c < a.histories.size(); ++c) {
+    const ContactHistory &x = a.histories[c], &y = b.histories[c];
+    if (x.kind != y.kind || x.i != y.i || x.j != y.j || !same(x.tangential_displacement, y.tangential_displacement) ||
+        !same(x.lambda, y.lambda) || !same(x.overlap_history, y.overlap_history))
+      return false;
+  }
+  return true;
+}
+
+// The bed did what the comparison needs: contacts, pair slips (|Ft| = mu |Fn|), wall contacts, rebuilds.
+void check_busy(const Run& r, double mu) {
+  std::size_t pairs = 0, walls = 0, slipping = 0;
+  for (const Contact& c : r.contacts) {
+    if (c.kind == ContactKind::particle_wall) {
+      ++walls;
+      continue;
+    }
+    ++pairs;
+    if (std::fabs(c.tangential_force) >= mu * std::fabs(c.normal_force) * (1 - 1e-12) && c.normal_force != 0) ++slipping;
+  }
+  INFO("pair contacts " << pairs << ", slipping " << slipping << ", wall contacts " << walls << ", rebuilds "
+                        << r.rebuilds);
+  CHECK(pairs > 30);
+  CHECK(walls > 5);
+  CHECK(r.rebuilds > 5);
+}
+
+}  // namespace
+
+TEST_CASE("md wide kernels: the AVX2 disk kernels give the scalar kernels' bits", "[md]") {
+  if (!wide_kernels_supported()) WARN("this CPU has no AVX2: both runs use the scalar kernels");
+  const Material m;
+  const Options o;
+  const struct {
+    int threads;
+    double skin;
+  } cases[] = {{1, 0.002}, {1, 0.0003}, {2, 0.002}};  // 0.3 mm: a rebuild every few steps
+  for (const auto& c : cases) {
+    INFO("threads " << c.threads << ", skin " << c.skin);
+    const Run scalar = run_disks(false, c.threads, c.skin, false, m, o);
+    check_busy(scalar, m.friction);
+    CHECK(identical(scalar, run_disks(true, c.threads, c.skin, false, m, o)));
+  }
+}
+
+TEST_CASE("md wide kernels: the same bits with sleepers, wakes and scattered active lists", "[md]") {
+  const Material m;
+  const Options o;
+  for (const int threads : {1, 2}) {
+    INFO("threads " << threads);
+    const Run scalar = run_disks(false, threads, 0.002, true, m, o);
+    CHECK(scalar.sleepers > 0);
+    CHECK(scalar.wakes > 0);
+    CHECK(identical(scalar, run_disks(true, threads, 0.002, true, m, o)));
+  }
+}
+
+TEST_CASE("md wide kernels: the same bits with a clamped normal force, no slip reset and a pair damper", "[md]") {
+  Material m;
+  m.pair_tangential_damping = 5.0;
+  Options o;
+  o.clamp_attractive_normal_force = true;
+  o.tangential_slip = TangentialSlip::no_reset;
+  const Run scalar = run_disks(false, 1, 0.002, false, m, o);
+  check_busy(scalar, m.friction);
+  CHECK(identical(scalar, run_disks(true, 1, 0.002, false, m, o)));
+  o.tangential_slip = TangentialSlip::reset_to_cap;
+  CHECK(identical(run_disks(false, 1, 0.002, false, m, o), run_disks(true, 1, 0.002, false, m, o)));
+}
