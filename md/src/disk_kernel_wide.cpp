@@ -204,9 +204,117 @@ __attribute__((target("avx2"))) double disk_kick_drift_avx2(const DiskMoveArrays
   return my_max;
 }
 
+namespace {
+// Columns fx, fy, ti, tj of the records force[k[0..3]].
+__attribute__((target("avx2"), always_inline)) inline void force_columns(const PairForce* force, const std::uint32_t* k,
+                                                                          __m256d& fx, __m256d& fy, __m256d& ti,
+                                                                          __m256d& tj) {
+  const __m256d r0 = _mm256_loadu_pd(&force[k[0]].fx), r1 = _mm256_loadu_pd(&force[k[1]].fx);
+  const __m256d r2 = _mm256_loadu_pd(&force[k[2]].fx), r3 = _mm256_loadu_pd(&force[k[3]].fx);
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // fx fx ti ti, fy fy tj tj
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  fx = _mm256_permute2f128_pd(t0, t2, 0x20);
+  fy = _mm256_permute2f128_pd(t1, t3, 0x20);
+  ti = _mm256_permute2f128_pd(t0, t2, 0x31);
+  tj = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+}  // namespace
+
+__attribute__((target("avx2"))) void disk_pair_sums_avx2(const DiskSumArrays& s, std::size_t q0, std::size_t n4) {
+  constexpr std::uint32_t G = 4;  // System::Impl::kGatherSlots
+  const __m256d g = _mm256_set1_pd(s.gravity);
+  for (std::size_t c = 0; c < n4; ++c) {
+    const std::size_t q = q0 + 4 * c;
+    const std::uint32_t* slot = s.slots + q * 2 * G;
+    __m256d fx = _mm256_setzero_pd(), fy = fx, t = fx, a, b, ti, tj;
+    for (std::uint32_t j = 0; j < G; ++j) {  // partners below: fx -= f.fx, fy -= f.fy, t += f.tj
+      const std::uint32_t k[4] = {slot[j], slot[2 * G + j], slot[4 * G + j], slot[6 * G + j]};
+      force_columns(s.force, k, a, b, ti, tj);
+      fx = _mm256_sub_pd(fx, a);
+      fy = _mm256_sub_pd(fy, b);
+      t = _mm256_add_pd(t, tj);
+    }
+    bool more_below = false, more_above = false;
+    for (std::size_t l = 0; l < 4; ++l) {
+      more_below |= s.rev_start[q + l + 1] - s.rev_start[q + l] > G;
+      more_above |= s.start[q + l + 1] - s.start[q + l] > G;
+    }
+    alignas(32) double lx[4], ly[4], lt[4];
+    if (more_below) {  // the rest of the partners below, lane by lane
+      _mm256_store_pd(lx, fx);
+      _mm256_store_pd(ly, fy);
+      _mm256_store_pd(lt, t);
+      for (std::size_t l = 0; l < 4; ++l)
+        for (std::uint32_t r = s.rev_start[q + l] + G; r < s.rev_start[q + l + 1]; ++r) {
+          const PairForce& f = s.force[s.rev_pair[r]];
+          lx[l] -= f.fx;
+          ly[l] -= f.fy;
+          lt[l] += f.tj;
+        }
+      fx = _mm256_load_pd(lx);
+      fy = _mm256_load_pd(ly);
+      t = _mm256_load_pd(lt);
+    }
+    for (std::uint32_t j = 0; j < G; ++j) {  // partners above: fx += f.fx, fy += f.fy, t += f.ti
+      const std::uint32_t k[4] = {slot[G + j], slot[3 * G + j], slot[5 * G + j], slot[7 * G + j]};
+      force_columns(s.force, k, a, b, ti, tj);
+      fx = _mm256_add_pd(fx, a);
+      fy = _mm256_add_pd(fy, b);
+      t = _mm256_add_pd(t, ti);
+    }
+    if (more_above) {
+      _mm256_store_pd(lx, fx);
+      _mm256_store_pd(ly, fy);
+      _mm256_store_pd(lt, t);
+      for (std::size_t l = 0; l < 4; ++l)
+        for (std::uint32_t k = s.start[q + l] + G; k < s.start[q + l + 1]; ++k) {
+          const PairForce& f = s.force[k];
+          lx[l] += f.fx;
+          ly[l] += f.fy;
+          lt[l] += f.ti;
+        }
+      fx = _mm256_load_pd(lx);
+      fy = _mm256_load_pd(ly);
+      t = _mm256_load_pd(lt);
+    }
+    fy = _mm256_sub_pd(fy, _mm256_mul_pd(_mm256_loadu_pd(s.mass + q), g));
+    _mm256_storeu_pd(s.fx + q, fx);
+    _mm256_storeu_pd(s.fy + q, fy);
+    _mm256_storeu_pd(s.torque + q, t);
+  }
+}
+
+__attribute__((target("avx2"))) void disk_kick_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4) {
+  const __m256d half = _mm256_set1_pd(m.half), zero = _mm256_setzero_pd();
+  for (std::size_t c = 0; c < n4; ++c) {
+    const std::size_t q = q0 + 4 * c;
+    const __m256d im = _mm256_div_pd(half, _mm256_loadu_pd(m.mass + q));
+    const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(m.vx + q), _mm256_mul_pd(_mm256_loadu_pd(m.fx + q), im));
+    const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(m.vy + q), _mm256_mul_pd(_mm256_loadu_pd(m.fy + q), im));
+    const __m256d om = _mm256_add_pd(_mm256_loadu_pd(m.omega + q),
+                                     _mm256_mul_pd(_mm256_loadu_pd(m.torque + q),
+                                                   _mm256_div_pd(half, _mm256_loadu_pd(m.inertia + q))));
+    _mm256_storeu_pd(m.vx + q, vx);
+    _mm256_storeu_pd(m.vy + q, vy);
+    _mm256_storeu_pd(m.omega + q, om);
+    const __m256d t0 = _mm256_unpacklo_pd(vx, vy), t1 = _mm256_unpackhi_pd(vx, vy);
+    const __m256d t2 = _mm256_unpacklo_pd(om, zero), t3 = _mm256_unpackhi_pd(om, zero);
+    _mm256_store_pd(m.vel[q].v, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_store_pd(m.vel[q + 1].v, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_store_pd(m.vel[q + 2].v, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_store_pd(m.vel[q + 3].v, _mm256_permute2f128_pd(t1, t3, 0x31));
+  }
+}
+
 #else
 
 bool cpu_has_avx2() { return false; }
+void disk_pair_sums_avx2(const DiskSumArrays&, std::size_t, std::size_t) {
+  throw std::logic_error("janssen::md: disk_pair_sums_avx2 called on a build without the AVX2 kernel");
+}
+void disk_kick_avx2(const DiskMoveArrays&, std::size_t, std::size_t) {
+  throw std::logic_error("janssen::md: disk_kick_avx2 called on a build without the AVX2 kernel");
+}
 double disk_kick_drift_avx2(const DiskMoveArrays&, std::size_t, std::size_t, double) {
   throw std::logic_error("janssen::md: disk_kick_drift_avx2 called on a build without the AVX2 kernel");
 }

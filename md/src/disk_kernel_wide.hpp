@@ -45,4 +45,19 @@ struct DiskMoveArrays {
 // Call only when cpu_has_avx2().
 double disk_kick_drift_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4, double my_max);
 
+// forces_and_kick on disks: the stored pair forces and gravity of particles q0 .. q0 + 4 n4 - 1
+// summed four particles at a time in gather_pair_forces_padded's order into fx, fy, torque.
+struct DiskSumArrays {
+  const PairForce* force;
+  const std::uint32_t *slots, *rev_start, *rev_pair, *start;  // System::Impl's (gather_slots, kGatherSlots = 4)
+  const double* mass;
+  double gravity;
+  double *fx, *fy, *torque;
+};
+void disk_pair_sums_avx2(const DiskSumArrays& s, std::size_t q0, std::size_t n4);
+
+// Velocity Verlet's second half v += F dt/2m on particles q0 .. q0 + 4 n4 - 1 (DiskMoveArrays'
+// fx, fy, torque, mass, inertia, vx, vy, omega, vel and half).
+void disk_kick_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4);
+
 }  // namespace janssen::md::detail

@@ -97,6 +97,12 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
   const Integrator integ = options.integrator;
   const std::size_t nw = walls.size();
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+  if constexpr (!S::is_ellipse) {
+    if (wide_disk_kernel && integ == Integrator::velocity_verlet) {
+      forces_and_kick_wide<S>(dt, half);
+      return;
+    }
+  }
 #pragma omp for schedule(static)
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
     const std::size_t q = awake[static_cast<std::size_t>(qq)];
@@ -143,6 +149,55 @@ void System::Impl::fill_wide_rows() {
   wide_pos.resize(p.size());
   wide_vel.resize(p.size());
   for (std::size_t q = 0; q < p.size(); ++q) set_wide_rows(q);
+}
+
+// forces_and_kick for disks and velocity Verlet with the wide kernels: blocks of B awake entries; in a
+// block of consecutive particles the pair sums (disk_pair_sums_avx2), the walls of the particles near
+// one (add_wall_forces, after the pairs and gravity as in particle_forces) and the kick (disk_kick_avx2)
+// run four particles at a time, the same operations per particle; any other block particle by particle.
+template <class S>
+void System::Impl::forces_and_kick_wide(double dt, double half) {
+  const std::size_t nw = walls.size();
+  const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+  const detail::DiskSumArrays sums{pair_force.data(), gather_slots.data(), rev_start.data(), rev_pair.data(),
+                                   start.data(), p.mass.data(), material.gravity, p.fx.data(), p.fy.data(),
+                                   p.torque.data()};
+  const detail::DiskMoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(),
+                                 p.omega.data(), p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(),
+                                 p.inertia.data(), x_build.data(), y_build.data(), wide_pos.data(),
+                                 wide_vel.data(), dt, half};
+  const auto one = [&](std::size_t q) {
+    double fx, fy, t;
+    gather_pair_forces_padded(q, fx, fy, t);
+    if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
+    p.fx[q] = fx;
+    p.fy[q] = fy;
+    p.torque[q] = t;
+    const double im = half / p.mass[q];
+    p.vx[q] += fx * im;
+    p.vy[q] += fy * im;
+    p.omega[q] += t * (half / p.inertia[q]);
+    wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+  };
+  constexpr std::ptrdiff_t B = 64;
+  const std::ptrdiff_t nblocks = (na + B - 1) / B;
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
+    const std::size_t first = static_cast<std::size_t>(blk * B);
+    const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
+    const std::uint32_t q0 = awake[first];
+    bool consecutive = true;
+    for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
+    std::size_t done = 0;
+    if (consecutive) {
+      done = count / 4 * 4;
+      detail::disk_pair_sums_avx2(sums, q0, count / 4);
+      for (std::size_t q = q0; q < q0 + done; ++q)
+        if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], p.fx[q], p.fy[q], p.torque[q]);
+      detail::disk_kick_avx2(m, q0, count / 4);
+    }
+    for (std::size_t l = done; l < count; ++l) one(awake[first + l]);
+  }
 }
 
 double System::Impl::thread_max_disp2(int nthreads) const {

@@ -285,6 +285,8 @@ struct System::Impl {
   void kick_drift(double dt, double half, double& my_max);  // velocity Verlet's first half
   template <class S>
   void forces_and_kick(double dt, double half, double& my_max);
+  template <class S>
+  void forces_and_kick_wide(double dt, double half);
   double thread_max_disp2(int nthreads) const;
   void check_finite(std::uint64_t nsteps) const;
 };
