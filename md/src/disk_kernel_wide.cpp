@@ -5,6 +5,10 @@
 
 #include <stdexcept>
 
+#ifndef JANSSEN_MD_WIDE_GROUPS
+#define JANSSEN_MD_WIDE_GROUPS 2
+#endif
+
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
 #define JANSSEN_MD_HAVE_AVX2_KERNEL 1
@@ -41,124 +45,153 @@ __attribute__((target("avx2"), always_inline)) inline void columns(const Row4* r
   c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
 }
 
-// Four pairs active[0..3]; a pair may appear more than once (the same inputs give the same records).
-__attribute__((target("avx2"), always_inline)) inline void pairs4(const DiskPairArrays& d, const std::uint32_t* active) {
-  const __m128i kv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(active));
-  const std::uint32_t k0 = active[0];
-  const __m128i run = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k0)), _mm_setr_epi32(0, 1, 2, 3));
-  const bool contiguous = _mm_movemask_epi8(_mm_cmpeq_epi32(kv, run)) == 0xffff;
-  __m256d xi_s;  // the springs
-  if (contiguous) {
-    xi_s = _mm256_loadu_pd(d.spring + k0);
-  } else {
-    xi_s = gather(d.spring, kv);
-  }
-  std::uint32_t i[4], j[4];
-  for (int l = 0; l < 4; ++l) {
-    i[l] = d.pair_i[active[l]];
-    j[l] = d.pair_j[active[l]];
-  }
+// U groups of four pairs, active[4u .. 4u + 3]; a pair may appear more than once (the same inputs
+// give the same records). Every statement runs for each group in turn (the loops over u unroll), so
+// that the groups' long dependency chains (sqrt, division) overlap in the out-of-order window.
+#define JANSSEN_EACH for (int u = 0; u < U; ++u)
+template <int U>
+__attribute__((target("avx2"), always_inline)) inline void pairs(const DiskPairArrays& d, const std::uint32_t* active) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
-  const __m256d sign = _mm256_set1_pd(-0.0);
-
+  const __m256d sign = _mm256_set1_pd(-0.0), ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  bool contiguous[U];
+  __m256d xi_s[U];  // the springs
+  std::uint32_t i[U][4], j[U][4];
+  JANSSEN_EACH {
+    const std::uint32_t* ak = active + 4 * u;
+    const __m128i kv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ak));
+    const __m128i run = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(ak[0])), _mm_setr_epi32(0, 1, 2, 3));
+    contiguous[u] = _mm_movemask_epi8(_mm_cmpeq_epi32(kv, run)) == 0xffff;
+    xi_s[u] = contiguous[u] ? _mm256_loadu_pd(d.spring + ak[0]) : gather(d.spring, kv);
+    for (int l = 0; l < 4; ++l) {
+      i[u][l] = d.pair_i[ak[l]];
+      j[u][l] = d.pair_j[ak[l]];
+    }
+  }
   // disk_disk_contact
-  __m256d xi, yi, ai, xj, yj, aj, vxi, vyi, omi, vxj, vyj, omj;
-  columns(d.pos, i, xi, yi, ai);
-  columns(d.pos, j, xj, yj, aj);
-  const __m256d rx = _mm256_sub_pd(xj, xi), ry = _mm256_sub_pd(yj, yi);
-  const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)), rs = _mm256_add_pd(ai, aj);
-  const __m256d apart = _mm256_or_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(rs, rs), _CMP_GE_OQ),
-                                     _mm256_cmp_pd(d2, zero, _CMP_EQ_OQ));
-  const int touching = ~_mm256_movemask_pd(apart) & 0xf;
-  const __m256d touch = _mm256_xor_pd(apart, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
-  const __m256d dist = _mm256_sqrt_pd(d2), inv = _mm256_div_pd(one, dist);
-  const __m256d overlap = _mm256_sub_pd(rs, dist);
-  const __m256d nx = _mm256_mul_pd(rx, inv), ny = _mm256_mul_pd(ry, inv);
-  const __m256d arm = _mm256_sub_pd(ai, _mm256_mul_pd(half, overlap));
-  const __m256d cx = _mm256_add_pd(xi, _mm256_mul_pd(arm, nx)), cy = _mm256_add_pd(yi, _mm256_mul_pd(arm, ny));
+  __m256d xi[U], yi[U], ai[U], xj[U], yj[U], aj[U], rx[U], ry[U], d2[U], rs[U], touch[U], dist[U], inv[U];
+  __m256d overlap[U], nx[U], ny[U], arm[U], cx[U], cy[U];
+  int touching[U];
+  JANSSEN_EACH columns(d.pos, i[u], xi[u], yi[u], ai[u]);
+  JANSSEN_EACH columns(d.pos, j[u], xj[u], yj[u], aj[u]);
+  JANSSEN_EACH rx[u] = _mm256_sub_pd(xj[u], xi[u]);
+  JANSSEN_EACH ry[u] = _mm256_sub_pd(yj[u], yi[u]);
+  JANSSEN_EACH d2[u] = _mm256_add_pd(_mm256_mul_pd(rx[u], rx[u]), _mm256_mul_pd(ry[u], ry[u]));
+  JANSSEN_EACH rs[u] = _mm256_add_pd(ai[u], aj[u]);
+  JANSSEN_EACH {
+    const __m256d apart = _mm256_or_pd(_mm256_cmp_pd(d2[u], _mm256_mul_pd(rs[u], rs[u]), _CMP_GE_OQ),
+                                       _mm256_cmp_pd(d2[u], zero, _CMP_EQ_OQ));
+    touching[u] = ~_mm256_movemask_pd(apart) & 0xf;
+    touch[u] = _mm256_xor_pd(apart, ones);
+  }
+  JANSSEN_EACH dist[u] = _mm256_sqrt_pd(d2[u]);
+  JANSSEN_EACH inv[u] = _mm256_div_pd(one, dist[u]);
+  JANSSEN_EACH overlap[u] = _mm256_sub_pd(rs[u], dist[u]);
+  JANSSEN_EACH nx[u] = _mm256_mul_pd(rx[u], inv[u]);
+  JANSSEN_EACH ny[u] = _mm256_mul_pd(ry[u], inv[u]);
+  JANSSEN_EACH arm[u] = _mm256_sub_pd(ai[u], _mm256_mul_pd(half, overlap[u]));
+  JANSSEN_EACH cx[u] = _mm256_add_pd(xi[u], _mm256_mul_pd(arm[u], nx[u]));
+  JANSSEN_EACH cy[u] = _mm256_add_pd(yi[u], _mm256_mul_pd(arm[u], ny[u]));
 
   // pair_force_from
-  const __m256d rix = _mm256_sub_pd(cx, xi), riy = _mm256_sub_pd(cy, yi);
-  const __m256d rjx = _mm256_sub_pd(cx, xj), rjy = _mm256_sub_pd(cy, yj);
-  columns(d.vel, i, vxi, vyi, omi);
-  columns(d.vel, j, vxj, vyj, omj);
-  const __m256d dvx = _mm256_sub_pd(_mm256_sub_pd(vxi, _mm256_mul_pd(omi, riy)), _mm256_sub_pd(vxj, _mm256_mul_pd(omj, rjy)));
-  const __m256d dvy = _mm256_sub_pd(_mm256_add_pd(vyi, _mm256_mul_pd(omi, rix)), _mm256_add_pd(vyj, _mm256_mul_pd(omj, rjx)));
-  const __m256d vn = _mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny));
-  const __m256d vt = _mm256_add_pd(_mm256_mul_pd(neg(dvx), ny), _mm256_mul_pd(dvy, nx));
+  __m256d rix[U], riy[U], rjx[U], rjy[U], vxi[U], vyi[U], omi[U], vxj[U], vyj[U], omj[U], dvx[U], dvy[U];
+  __m256d vn[U], vt[U], fn[U], trial[U], cap[U], within[U], ft[U], fx[U], fy[U], ti[U], tj[U];
+  JANSSEN_EACH rix[u] = _mm256_sub_pd(cx[u], xi[u]);
+  JANSSEN_EACH riy[u] = _mm256_sub_pd(cy[u], yi[u]);
+  JANSSEN_EACH rjx[u] = _mm256_sub_pd(cx[u], xj[u]);
+  JANSSEN_EACH rjy[u] = _mm256_sub_pd(cy[u], yj[u]);
+  JANSSEN_EACH columns(d.vel, i[u], vxi[u], vyi[u], omi[u]);
+  JANSSEN_EACH columns(d.vel, j[u], vxj[u], vyj[u], omj[u]);
+  JANSSEN_EACH dvx[u] = _mm256_sub_pd(_mm256_sub_pd(vxi[u], _mm256_mul_pd(omi[u], riy[u])),
+                                      _mm256_sub_pd(vxj[u], _mm256_mul_pd(omj[u], rjy[u])));
+  JANSSEN_EACH dvy[u] = _mm256_sub_pd(_mm256_add_pd(vyi[u], _mm256_mul_pd(omi[u], rix[u])),
+                                      _mm256_add_pd(vyj[u], _mm256_mul_pd(omj[u], rjx[u])));
+  JANSSEN_EACH vn[u] = _mm256_add_pd(_mm256_mul_pd(dvx[u], nx[u]), _mm256_mul_pd(dvy[u], ny[u]));
+  JANSSEN_EACH vt[u] = _mm256_add_pd(_mm256_mul_pd(neg(dvx[u]), ny[u]), _mm256_mul_pd(dvy[u], nx[u]));
   // LinearNormalLaw::force
-  __m256d fn = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(d.k), overlap), _mm256_mul_pd(_mm256_set1_pd(d.nu), vn));
-  if (d.clamp) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
+  const __m256d k = _mm256_set1_pd(d.k), nu = _mm256_set1_pd(d.nu);
+  JANSSEN_EACH fn[u] = _mm256_add_pd(_mm256_mul_pd(k, overlap[u]), _mm256_mul_pd(nu, vn[u]));
+  if (d.clamp) JANSSEN_EACH fn[u] = _mm256_blendv_pd(fn[u], zero, _mm256_cmp_pd(fn[u], zero, _CMP_LT_OQ));
   // TangentialLaw::force
-  const __m256d gamma = _mm256_set1_pd(d.gamma), kt = _mm256_set1_pd(d.kt);
-  xi_s = _mm256_add_pd(xi_s, _mm256_mul_pd(vt, _mm256_set1_pd(d.dt)));
-  const __m256d trial = _mm256_sub_pd(_mm256_mul_pd(neg(kt), xi_s), _mm256_mul_pd(gamma, vt));
-  const __m256d cap = _mm256_mul_pd(_mm256_set1_pd(d.mu), abs(fn));
-  const __m256d within = _mm256_cmp_pd(abs(trial), cap, _CMP_LE_OQ);
-  const __m256d capped = _mm256_or_pd(abs(cap), _mm256_and_pd(sign, trial));  // copysign(cap, trial)
-  const __m256d ft = _mm256_blendv_pd(capped, trial, within);
-  if (d.reset && d.kt > 0.0 && _mm256_movemask_pd(within) != 0xf)
-    xi_s = _mm256_blendv_pd(_mm256_div_pd(neg(_mm256_add_pd(ft, _mm256_mul_pd(gamma, vt))), kt), xi_s, within);
-  const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(neg(fn), nx), _mm256_mul_pd(ft, ny));
-  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(neg(fn), ny), _mm256_mul_pd(ft, nx));
-  const __m256d ti = _mm256_sub_pd(_mm256_mul_pd(rix, fy), _mm256_mul_pd(riy, fx));
-  const __m256d tj = neg(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)));
+  const __m256d gamma = _mm256_set1_pd(d.gamma), kt = _mm256_set1_pd(d.kt), dt = _mm256_set1_pd(d.dt);
+  const __m256d mu = _mm256_set1_pd(d.mu);
+  JANSSEN_EACH xi_s[u] = _mm256_add_pd(xi_s[u], _mm256_mul_pd(vt[u], dt));
+  JANSSEN_EACH trial[u] = _mm256_sub_pd(_mm256_mul_pd(neg(kt), xi_s[u]), _mm256_mul_pd(gamma, vt[u]));
+  JANSSEN_EACH cap[u] = _mm256_mul_pd(mu, abs(fn[u]));
+  JANSSEN_EACH within[u] = _mm256_cmp_pd(abs(trial[u]), cap[u], _CMP_LE_OQ);
+  JANSSEN_EACH {
+    const __m256d capped = _mm256_or_pd(abs(cap[u]), _mm256_and_pd(sign, trial[u]));  // copysign(cap, trial)
+    ft[u] = _mm256_blendv_pd(capped, trial[u], within[u]);
+  }
+  if (d.reset && d.kt > 0.0)
+    JANSSEN_EACH if (_mm256_movemask_pd(within[u]) != 0xf) xi_s[u] = _mm256_blendv_pd(
+        _mm256_div_pd(neg(_mm256_add_pd(ft[u], _mm256_mul_pd(gamma, vt[u]))), kt), xi_s[u], within[u]);
+  JANSSEN_EACH fx[u] = _mm256_sub_pd(_mm256_mul_pd(neg(fn[u]), nx[u]), _mm256_mul_pd(ft[u], ny[u]));
+  JANSSEN_EACH fy[u] = _mm256_add_pd(_mm256_mul_pd(neg(fn[u]), ny[u]), _mm256_mul_pd(ft[u], nx[u]));
+  JANSSEN_EACH ti[u] = _mm256_sub_pd(_mm256_mul_pd(rix[u], fy[u]), _mm256_mul_pd(riy[u], fx[u]));
+  JANSSEN_EACH tj[u] = neg(_mm256_sub_pd(_mm256_mul_pd(rjx[u], fy[u]), _mm256_mul_pd(rjy[u], fx[u])));
 
   // Records: pairs apart get spring 0, force 0 (+0.0 bits, as clear_pair) and keep their view.
-  xi_s = _mm256_and_pd(xi_s, touch);
-  const __m256d t0 = _mm256_unpacklo_pd(_mm256_and_pd(fx, touch), _mm256_and_pd(fy, touch));  // fx0 fy0 fx2 fy2
-  const __m256d t1 = _mm256_unpackhi_pd(_mm256_and_pd(fx, touch), _mm256_and_pd(fy, touch));  // fx1 fy1 fx3 fy3
-  const __m256d t2 = _mm256_unpacklo_pd(_mm256_and_pd(ti, touch), _mm256_and_pd(tj, touch));
-  const __m256d t3 = _mm256_unpackhi_pd(_mm256_and_pd(ti, touch), _mm256_and_pd(tj, touch));
   static_assert(sizeof(PairForce) == 4 * sizeof(double), "PairForce is four doubles");
-  _mm256_storeu_pd(&d.force[active[0]].fx, _mm256_permute2f128_pd(t0, t2, 0x20));
-  _mm256_storeu_pd(&d.force[active[1]].fx, _mm256_permute2f128_pd(t1, t3, 0x20));
-  _mm256_storeu_pd(&d.force[active[2]].fx, _mm256_permute2f128_pd(t0, t2, 0x31));
-  _mm256_storeu_pd(&d.force[active[3]].fx, _mm256_permute2f128_pd(t1, t3, 0x31));
-  alignas(32) double s[4];
-  _mm256_store_pd(s, xi_s);
-  if (contiguous) _mm256_storeu_pd(d.spring + k0, xi_s);
-  for (int l = 0; l < 4; ++l) {
-    if (!contiguous) d.spring[active[l]] = s[l];
-    d.touch[active[l]] = static_cast<std::uint32_t>((touching >> l) & 1);
-  }
-  // Views of touching pairs; the lanes apart write theirs to a sink (no branch on touching).
-  ContactView sink;
-  ContactView* dst[4];
-  for (int l = 0; l < 4; ++l) {  // select by a mask: GCC turns the ternary into an unpredictable branch
-    const std::uintptr_t to = reinterpret_cast<std::uintptr_t>(&d.view[active[l]]);
-    const std::uintptr_t away = reinterpret_cast<std::uintptr_t>(&sink);
-    const std::uintptr_t m = 0u - static_cast<std::uintptr_t>((touching >> l) & 1);
-    dst[l] = reinterpret_cast<ContactView*>(away ^ ((to ^ away) & m));
-  }
-  const __m256d u0 = _mm256_unpacklo_pd(nx, ny), u1 = _mm256_unpackhi_pd(nx, ny);  // nx0 ny0 nx2 ny2, nx1 ny1 nx3 ny3
-  const __m256d u2 = _mm256_unpacklo_pd(cx, cy), u3 = _mm256_unpackhi_pd(cx, cy);
-  const __m256d w0 = _mm256_unpacklo_pd(overlap, fn), w1 = _mm256_unpackhi_pd(overlap, fn);  // ov0 fn0 ov2 fn2, ...
   static_assert(sizeof(ContactView) == 7 * sizeof(double), "ContactView is seven doubles");
-  alignas(32) double fts[4];
-  _mm256_store_pd(fts, ft);
-  const __m256d row[4] = {_mm256_permute2f128_pd(u0, u2, 0x20), _mm256_permute2f128_pd(u1, u3, 0x20),
-                          _mm256_permute2f128_pd(u0, u2, 0x31), _mm256_permute2f128_pd(u1, u3, 0x31)};
-  const __m128d tail[4] = {_mm256_castpd256_pd128(w0), _mm256_castpd256_pd128(w1), _mm256_extractf128_pd(w0, 1),
-                           _mm256_extractf128_pd(w1, 1)};
-  for (int l = 0; l < 4; ++l) {
-    double* o = &dst[l]->nx;
-    _mm256_storeu_pd(o, row[l]);      // nx ny cx cy
-    _mm_storeu_pd(o + 4, tail[l]);    // overlap fn
-    o[6] = fts[l];                    // ft
+  JANSSEN_EACH {
+    const std::uint32_t* ak = active + 4 * u;
+    const __m256d m = touch[u];
+    xi_s[u] = _mm256_and_pd(xi_s[u], m);
+    const __m256d fxm = _mm256_and_pd(fx[u], m), fym = _mm256_and_pd(fy[u], m);
+    const __m256d tim = _mm256_and_pd(ti[u], m), tjm = _mm256_and_pd(tj[u], m);
+    const __m256d t0 = _mm256_unpacklo_pd(fxm, fym), t1 = _mm256_unpackhi_pd(fxm, fym);  // fx0 fy0 fx2 fy2, ...
+    const __m256d t2 = _mm256_unpacklo_pd(tim, tjm), t3 = _mm256_unpackhi_pd(tim, tjm);
+    _mm256_storeu_pd(&d.force[ak[0]].fx, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_storeu_pd(&d.force[ak[1]].fx, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_storeu_pd(&d.force[ak[2]].fx, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_storeu_pd(&d.force[ak[3]].fx, _mm256_permute2f128_pd(t1, t3, 0x31));
+    alignas(32) double sp[4];
+    _mm256_store_pd(sp, xi_s[u]);
+    if (contiguous[u]) _mm256_storeu_pd(d.spring + ak[0], xi_s[u]);
+    for (int l = 0; l < 4; ++l) {
+      if (!contiguous[u]) d.spring[ak[l]] = sp[l];
+      d.touch[ak[l]] = static_cast<std::uint32_t>((touching[u] >> l) & 1);
+    }
+    // Views of touching pairs; the lanes apart write theirs to a sink (no branch on touching).
+    ContactView sink;
+    ContactView* dst[4];
+    for (int l = 0; l < 4; ++l) {  // select by a mask: GCC turns the ternary into an unpredictable branch
+      const std::uintptr_t to = reinterpret_cast<std::uintptr_t>(&d.view[ak[l]]);
+      const std::uintptr_t away = reinterpret_cast<std::uintptr_t>(&sink);
+      const std::uintptr_t sel = 0u - static_cast<std::uintptr_t>((touching[u] >> l) & 1);
+      dst[l] = reinterpret_cast<ContactView*>(away ^ ((to ^ away) & sel));
+    }
+    const __m256d u0 = _mm256_unpacklo_pd(nx[u], ny[u]), u1 = _mm256_unpackhi_pd(nx[u], ny[u]);
+    const __m256d u2 = _mm256_unpacklo_pd(cx[u], cy[u]), u3 = _mm256_unpackhi_pd(cx[u], cy[u]);
+    const __m256d w0 = _mm256_unpacklo_pd(overlap[u], fn[u]), w1 = _mm256_unpackhi_pd(overlap[u], fn[u]);
+    alignas(32) double fts[4];
+    _mm256_store_pd(fts, ft[u]);
+    const __m256d row[4] = {_mm256_permute2f128_pd(u0, u2, 0x20), _mm256_permute2f128_pd(u1, u3, 0x20),
+                            _mm256_permute2f128_pd(u0, u2, 0x31), _mm256_permute2f128_pd(u1, u3, 0x31)};
+    const __m128d tail[4] = {_mm256_castpd256_pd128(w0), _mm256_castpd256_pd128(w1), _mm256_extractf128_pd(w0, 1),
+                             _mm256_extractf128_pd(w1, 1)};
+    for (int l = 0; l < 4; ++l) {
+      double* o = &dst[l]->nx;
+      _mm256_storeu_pd(o, row[l]);    // nx ny cx cy
+      _mm_storeu_pd(o + 4, tail[l]);  // overlap fn
+      o[6] = fts[l];                  // ft
+    }
   }
 }
+#undef JANSSEN_EACH
 
 }  // namespace
 
 __attribute__((target("avx2"))) void disk_linear_pairs_avx2(const DiskPairArrays& d, const std::uint32_t* active,
                                                             std::size_t count) {
+  constexpr int U = JANSSEN_MD_WIDE_GROUPS;
   std::size_t c = 0;
-  for (; c + 4 <= count; c += 4) pairs4(d, active + c);
+  for (; c + 4 * U <= count; c += 4 * U) pairs<U>(d, active + c);
+  for (; c + 4 <= count; c += 4) pairs<1>(d, active + c);
   if (c == count) return;
   std::uint32_t last[4];
   for (std::size_t l = 0; l < 4; ++l) last[l] = active[c + l < count ? c + l : count - 1];
-  pairs4(d, last);
+  pairs<1>(d, last);
 }
 
 __attribute__((target("avx2"))) double disk_kick_drift_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4,
