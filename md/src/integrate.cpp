@@ -140,7 +140,11 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
       my_max = std::max(my_max, dx * dx + dy * dy);
     }
     if constexpr (!S::is_ellipse)
-      if (wide_disk_kernel) wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+      if (wide_disk_kernel) {  // the Euler schemes also move x, y
+        wide_pos[q].v[0] = p.x[q];
+        wide_pos[q].v[1] = p.y[q];
+        wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+      }
   }
   // implicit barrier: forces and thread_max complete before the next step reads them
 }

@@ -1,5 +1,6 @@
 // The AVX2 disk kernels (Options::wide_kernels, docs/md.md "Disk kernel") against the scalar ones:
-// the same bits in every record, on busy beds that rebuild, slip, touch walls and sleep.
+// the same bits in every record, on busy beds that rebuild, slip, touch walls and sleep, with each
+// integrator.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -127,6 +128,18 @@ TEST_CASE("md wide kernels: the same bits with sleepers, wakes and scattered act
     CHECK(scalar.sleepers > 0);
     CHECK(scalar.wakes > 0);
     CHECK(identical(scalar, run_disks(true, threads, 0.002, true, m, o)));
+  }
+}
+
+TEST_CASE("md wide kernels: the same bits with the Euler integrators", "[md]") {
+  const Material m;
+  for (const Integrator integ : {Integrator::symplectic_euler, Integrator::explicit_euler}) {
+    INFO("integrator " << static_cast<int>(integ));
+    Options o;
+    o.integrator = integ;
+    const Run scalar = run_disks(false, 1, 0.002, false, m, o);
+    check_busy(scalar, m.friction);
+    CHECK(identical(scalar, run_disks(true, 1, 0.002, false, m, o)));
   }
 }
 
