@@ -1,4 +1,5 @@
-// The disk pair kernel of the linear law, four pairs per call with AVX2 (disk_kernel_wide.hpp).
+// The disk pair kernel of the linear law, four pairs per call with AVX2, and the per-particle sums,
+// half-kicks and drift of any shape (disk_kernel_wide.hpp).
 // Lane by lane the operations of disk_disk_contact and pair_force_from<DiskLinear> in their order;
 // the target is "avx2" without "fma", so GCC cannot contract a * b + c.
 #include "disk_kernel_wide.hpp"
@@ -194,7 +195,7 @@ __attribute__((target("avx2"))) void disk_linear_pairs_avx2(const DiskPairArrays
   pairs<1>(d, last);
 }
 
-__attribute__((target("avx2"))) double disk_kick_drift_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4,
+__attribute__((target("avx2"))) double kick_drift_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4,
                                                             double my_max) {
   const __m256d dt = _mm256_set1_pd(m.dt), half = _mm256_set1_pd(m.half), zero = _mm256_setzero_pd();
   __m256d mx = _mm256_set1_pd(my_max);
@@ -218,6 +219,7 @@ __attribute__((target("avx2"))) double disk_kick_drift_avx2(const DiskMoveArrays
     const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(m.y_build + q));
     // std::max(my_max, d2): the running value unless d2 is larger (a NaN d2 is skipped)
     mx = _mm256_max_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), mx);
+    if (!m.pos) continue;
     // rows: (x, y) into pos, (vx, vy, omega, 0) into vel
     const __m256d xy02 = _mm256_unpacklo_pd(x, y), xy13 = _mm256_unpackhi_pd(x, y);
     _mm_storeu_pd(m.pos[q].v, _mm256_castpd256_pd128(xy02));
@@ -253,7 +255,7 @@ __attribute__((target("avx2"), always_inline)) inline void force_columns(const P
 }
 }  // namespace
 
-__attribute__((target("avx2"))) void disk_pair_sums_avx2(const DiskSumArrays& s, std::size_t q0, std::size_t n4) {
+__attribute__((target("avx2"))) void pair_sums_avx2(const SumArrays& s, std::size_t q0, std::size_t n4) {
   constexpr std::uint32_t G = 4;  // System::Impl::kGatherSlots
   const __m256d g = _mm256_set1_pd(s.gravity);
   for (std::size_t c = 0; c < n4; ++c) {
@@ -317,7 +319,7 @@ __attribute__((target("avx2"))) void disk_pair_sums_avx2(const DiskSumArrays& s,
   }
 }
 
-__attribute__((target("avx2"))) void disk_kick_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4) {
+__attribute__((target("avx2"))) void kick_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4) {
   const __m256d half = _mm256_set1_pd(m.half), zero = _mm256_setzero_pd();
   for (std::size_t c = 0; c < n4; ++c) {
     const std::size_t q = q0 + 4 * c;
@@ -330,6 +332,7 @@ __attribute__((target("avx2"))) void disk_kick_avx2(const DiskMoveArrays& m, std
     _mm256_storeu_pd(m.vx + q, vx);
     _mm256_storeu_pd(m.vy + q, vy);
     _mm256_storeu_pd(m.omega + q, om);
+    if (!m.vel) continue;
     const __m256d t0 = _mm256_unpacklo_pd(vx, vy), t1 = _mm256_unpackhi_pd(vx, vy);
     const __m256d t2 = _mm256_unpacklo_pd(om, zero), t3 = _mm256_unpackhi_pd(om, zero);
     _mm256_store_pd(m.vel[q].v, _mm256_permute2f128_pd(t0, t2, 0x20));
@@ -342,14 +345,14 @@ __attribute__((target("avx2"))) void disk_kick_avx2(const DiskMoveArrays& m, std
 #else
 
 bool cpu_has_avx2() { return false; }
-void disk_pair_sums_avx2(const DiskSumArrays&, std::size_t, std::size_t) {
-  throw std::logic_error("janssen::md: disk_pair_sums_avx2 called on a build without the AVX2 kernel");
+void pair_sums_avx2(const SumArrays&, std::size_t, std::size_t) {
+  throw std::logic_error("janssen::md: pair_sums_avx2 called on a build without the AVX2 kernel");
 }
-void disk_kick_avx2(const DiskMoveArrays&, std::size_t, std::size_t) {
-  throw std::logic_error("janssen::md: disk_kick_avx2 called on a build without the AVX2 kernel");
+void kick_avx2(const MoveArrays&, std::size_t, std::size_t) {
+  throw std::logic_error("janssen::md: kick_avx2 called on a build without the AVX2 kernel");
 }
-double disk_kick_drift_avx2(const DiskMoveArrays&, std::size_t, std::size_t, double) {
-  throw std::logic_error("janssen::md: disk_kick_drift_avx2 called on a build without the AVX2 kernel");
+double kick_drift_avx2(const MoveArrays&, std::size_t, std::size_t, double) {
+  throw std::logic_error("janssen::md: kick_drift_avx2 called on a build without the AVX2 kernel");
 }
 void disk_linear_pairs_avx2(const DiskPairArrays&, const std::uint32_t*, std::size_t) {
   throw std::logic_error("janssen::md: disk_linear_pairs_avx2 called on a build without the AVX2 kernel");

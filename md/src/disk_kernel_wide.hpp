@@ -32,32 +32,32 @@ struct DiskPairArrays {
 // true), four at a time. Call only when cpu_has_avx2().
 void disk_linear_pairs_avx2(const DiskPairArrays& d, const std::uint32_t* active, std::size_t count);
 
-// Velocity Verlet's first half on disks (kick_drift): what it reads and writes.
-struct DiskMoveArrays {
+// Velocity Verlet's half-kicks and drift (any shape): what they read and write.
+struct MoveArrays {
   double *x, *y, *angle, *vx, *vy, *omega;
   const double *fx, *fy, *torque, *mass, *inertia, *x_build, *y_build;
-  Row4 *pos, *vel;  // System::Impl::wide_pos, wide_vel
+  Row4 *pos, *vel;  // System::Impl::wide_pos, wide_vel, or nullptr when not kept (not wide_disk_kernel)
   double dt, half;
 };
 
 // kick_drift's move on the particles q0 .. q0 + 4 n4 - 1, four at a time with the scalar code's
 // operations; returns the largest of my_max and their squared drifts from the build positions.
 // Call only when cpu_has_avx2().
-double disk_kick_drift_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4, double my_max);
+double kick_drift_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4, double my_max);
 
-// forces_and_kick on disks: the stored pair forces and gravity of particles q0 .. q0 + 4 n4 - 1
+// forces_and_kick (any shape): the stored pair forces and gravity of particles q0 .. q0 + 4 n4 - 1
 // summed four particles at a time in gather_pair_forces_padded's order into fx, fy, torque.
-struct DiskSumArrays {
+struct SumArrays {
   const PairForce* force;
   const std::uint32_t *slots, *rev_start, *rev_pair, *start;  // System::Impl's (gather_slots, kGatherSlots = 4)
   const double* mass;
   double gravity;
   double *fx, *fy, *torque;
 };
-void disk_pair_sums_avx2(const DiskSumArrays& s, std::size_t q0, std::size_t n4);
+void pair_sums_avx2(const SumArrays& s, std::size_t q0, std::size_t n4);
 
-// Velocity Verlet's second half v += F dt/2m on particles q0 .. q0 + 4 n4 - 1 (DiskMoveArrays'
+// Velocity Verlet's second half v += F dt/2m on particles q0 .. q0 + 4 n4 - 1 (MoveArrays'
 // fx, fy, torque, mass, inertia, vx, vy, omega, vel and half).
-void disk_kick_avx2(const DiskMoveArrays& m, std::size_t q0, std::size_t n4);
+void kick_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4);
 
 }  // namespace janssen::md::detail

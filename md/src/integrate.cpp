@@ -38,14 +38,14 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
         wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
       }
   };
+  const detail::MoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                             p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(), p.inertia.data(),
+                             x_build.data(), y_build.data(), wide_disk_kernel ? wide_pos.data() : nullptr,
+                             wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
   if constexpr (!S::is_ellipse) {
-    if (wide_disk_kernel) {
+    if (wide_moves) {
       // Blocks of B awake entries; a block of consecutive particles moves four at a time
-      // (disk_kick_drift_avx2, the same operations per particle), any other one by move.
-      const detail::DiskMoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(),
-                                     p.omega.data(), p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(),
-                                     p.inertia.data(), x_build.data(), y_build.data(), wide_pos.data(),
-                                     wide_vel.data(), dt, half};
+      // (kick_drift_avx2, the same operations per particle), any other one by move.
       constexpr std::ptrdiff_t B = 64;
       const std::ptrdiff_t nblocks = (na + B - 1) / B;
 #pragma omp for schedule(static)
@@ -58,7 +58,7 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
         std::size_t done = 0;
         if (consecutive) {
           done = count / 4 * 4;
-          my_max = detail::disk_kick_drift_avx2(m, q0, count / 4, my_max);
+          my_max = detail::kick_drift_avx2(m, q0, count / 4, my_max);
         }
         for (std::size_t l = done; l < count; ++l) move(awake[first + l]);
       }
@@ -72,9 +72,14 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
     for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
       const std::ptrdiff_t first = blk * B, count = std::min<std::ptrdiff_t>(B, na - first);
       double two_angle[B] = {}, s2[B], c2[B];
+      const std::uint32_t q0 = awake[static_cast<std::size_t>(first)];
+      bool consecutive = wide_moves && count == B;
+      for (std::ptrdiff_t l = 1; l < count && consecutive; ++l)
+        consecutive = awake[static_cast<std::size_t>(first + l)] == q0 + static_cast<std::uint32_t>(l);
+      if (consecutive) my_max = detail::kick_drift_avx2(m, q0, B / 4, my_max);  // move, four at a time
       for (std::ptrdiff_t l = 0; l < count; ++l) {
         const std::size_t q = awake[static_cast<std::size_t>(first + l)];
-        move(q);
+        if (!consecutive) move(q);
         two_angle[l] = 2.0 * p.angle[q];
       }
       detail::sin_cos_batch<B>(two_angle, s2, c2);
@@ -97,11 +102,9 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
   const Integrator integ = options.integrator;
   const std::size_t nw = walls.size();
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
-  if constexpr (!S::is_ellipse) {
-    if (wide_disk_kernel && integ == Integrator::velocity_verlet) {
-      forces_and_kick_wide<S>(dt, half);
-      return;
-    }
+  if (wide_moves && integ == Integrator::velocity_verlet) {
+    forces_and_kick_wide<S>(dt, half);
+    return;
   }
 #pragma omp for schedule(static)
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
@@ -155,21 +158,21 @@ void System::Impl::fill_wide_rows() {
   for (std::size_t q = 0; q < p.size(); ++q) set_wide_rows(q);
 }
 
-// forces_and_kick for disks and velocity Verlet with the wide kernels: blocks of B awake entries; in a
-// block of consecutive particles the pair sums (disk_pair_sums_avx2), the walls of the particles near
-// one (add_wall_forces, after the pairs and gravity as in particle_forces) and the kick (disk_kick_avx2)
+// forces_and_kick for velocity Verlet with the wide kernels (any shape): blocks of B awake entries; in a
+// block of consecutive particles the pair sums (pair_sums_avx2), the walls of the particles near
+// one (add_wall_forces, after the pairs and gravity as in particle_forces) and the kick (kick_avx2)
 // run four particles at a time, the same operations per particle; any other block particle by particle.
 template <class S>
 void System::Impl::forces_and_kick_wide(double dt, double half) {
   const std::size_t nw = walls.size();
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
-  const detail::DiskSumArrays sums{pair_force.data(), gather_slots.data(), rev_start.data(), rev_pair.data(),
+  const detail::SumArrays sums{pair_force.data(), gather_slots.data(), rev_start.data(), rev_pair.data(),
                                    start.data(), p.mass.data(), material.gravity, p.fx.data(), p.fy.data(),
                                    p.torque.data()};
-  const detail::DiskMoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(),
-                                 p.omega.data(), p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(),
-                                 p.inertia.data(), x_build.data(), y_build.data(), wide_pos.data(),
-                                 wide_vel.data(), dt, half};
+  const detail::MoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                             p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(), p.inertia.data(),
+                             x_build.data(), y_build.data(), wide_disk_kernel ? wide_pos.data() : nullptr,
+                             wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
   const auto one = [&](std::size_t q) {
     double fx, fy, t;
     gather_pair_forces_padded(q, fx, fy, t);
@@ -181,7 +184,7 @@ void System::Impl::forces_and_kick_wide(double dt, double half) {
     p.vx[q] += fx * im;
     p.vy[q] += fy * im;
     p.omega[q] += t * (half / p.inertia[q]);
-    wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+    if (wide_disk_kernel) wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
   };
   constexpr std::ptrdiff_t B = 64;
   const std::ptrdiff_t nblocks = (na + B - 1) / B;
@@ -195,10 +198,10 @@ void System::Impl::forces_and_kick_wide(double dt, double half) {
     std::size_t done = 0;
     if (consecutive) {
       done = count / 4 * 4;
-      detail::disk_pair_sums_avx2(sums, q0, count / 4);
+      detail::pair_sums_avx2(sums, q0, count / 4);
       for (std::size_t q = q0; q < q0 + done; ++q)
         if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], p.fx[q], p.fy[q], p.torque[q]);
-      detail::disk_kick_avx2(m, q0, count / 4);
+      detail::kick_avx2(m, q0, count / 4);
     }
     for (std::size_t l = done; l < count; ++l) one(awake[first + l]);
   }

@@ -128,6 +128,9 @@ struct System::Impl {
   // configure(): pair_forces runs the AVX2 disk kernel (disk_kernel_wide.hpp): disks, linear law,
   // Options::wide_kernels and a CPU with AVX2.
   bool wide_disk_kernel = false;
+  // configure(): the per-particle sums, half-kicks and drift four particles at a time (MoveArrays,
+  // SumArrays): Options::wide_kernels and a CPU with AVX2, any shape and law.
+  bool wide_moves = false;
   // Copies for the wide kernel, kept by run() while wide_disk_kernel: (x, y, a, 0) and (vx, vy, omega, 0).
   std::vector<detail::Row4> wide_pos, wide_vel;
   void fill_wide_rows();

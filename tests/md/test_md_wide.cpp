@@ -7,7 +7,9 @@
 #include <cstring>
 #include <vector>
 
+#include "janssen/md/contact_laws.hpp"
 #include "janssen/md/system.hpp"
+#include "md_test_piles.hpp"
 #include "md_test_util.hpp"
 
 using namespace janssen::md;
@@ -28,13 +30,15 @@ struct Run {
 // slips, walls, rebuilds.
 // sleep: the lower half asleep after 20000 steps and a disk dropped on it (scattered awake and
 // active lists, wakes).
-Run run_disks(bool wide, int threads, double skin, bool sleep, const Material& m, Options o) {
+// ellipses: md_test::shaken_box's 60 ellipses of e = 3 in the same box instead.
+Run run_disks(bool wide, int threads, double skin, bool sleep, const Material& m, Options o, bool ellipses = false) {
   o.wide_kernels = wide;
   o.threads = threads;
   o.min_awake_per_thread = 0;  // a real team of `threads`
   o.neighbour_skin = skin;
-  System sys(ShapeKind::disk, m, o, silo_walls(half_width));
-  md_test::add_lattice(sys, 60, half_width, 0.01, 0.01, 11u, 0.5);
+  static_assert(half_width == md_test::shaken_box_half_width, "one box");
+  System sys = ellipses ? md_test::shaken_box(o) : System(ShapeKind::disk, m, o, silo_walls(half_width));
+  if (!ellipses) md_test::add_lattice(sys, 60, half_width, 0.01, 0.01, 11u, 0.5);
   sys.step(20000);
   if (sleep) {
     std::vector<double> y = sys.particles().y;
@@ -44,7 +48,8 @@ Run run_disks(bool wide, int threads, double skin, bool sleep, const Material& m
     ParticleSpec s;
     s.y = 0.2;
     s.vy = -0.5;
-    s.a = s.b = 0.01;
+    s.a = sys.particles().a[0];
+    s.b = sys.particles().b[0];
     sys.add_particle(s);
   }
   const std::size_t sleepers = sys.sleeping_count();
@@ -137,6 +142,24 @@ TEST_CASE("md wide kernels: the same bits with the Euler integrators", "[md]") {
     INFO("integrator " << static_cast<int>(integ));
     Options o;
     o.integrator = integ;
+    const Run scalar = run_disks(false, 1, 0.002, false, m, o);
+    check_busy(scalar, m.friction);
+    CHECK(identical(scalar, run_disks(true, 1, 0.002, false, m, o)));
+  }
+}
+
+TEST_CASE("md wide kernels: the wide sums, kicks and drift give the scalar bits for ellipses and other laws", "[md]") {
+  const Material m;
+  Options o;
+  for (const bool sleep : {false, true}) {
+    INFO("ellipses, sleep " << sleep);
+    const Run scalar = run_disks(false, 1, 0.002, sleep, m, o, true);
+    check_busy(scalar, m.friction);
+    CHECK(identical(scalar, run_disks(true, 1, 0.002, sleep, m, o, true)));
+  }
+  for (const NormalLaw law : {NormalLaw::hertz, NormalLaw::walton_braun}) {
+    INFO("disks, law " << normal_law_name(law));
+    o.normal_law = law;
     const Run scalar = run_disks(false, 1, 0.002, false, m, o);
     check_busy(scalar, m.friction);
     CHECK(identical(scalar, run_disks(true, 1, 0.002, false, m, o)));
