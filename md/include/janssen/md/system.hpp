@@ -54,8 +54,8 @@ double pair_contact_time(const Material& material, double a, double b, const Opt
 // (values for the paper's shapes: docs/md.md, "Integration").
 double pair_stable_time_step(const Material& material, double a, double b, const Options& options = Options{});
 
-// True when this CPU runs the AVX2 disk kernels that Options::wide_kernels selects (x86-64 with
-// AVX2, checked at run time); otherwise every System uses the scalar kernels.
+// True when this CPU runs the AVX2 kernels that Options::wide_kernels selects (x86-64 with AVX2,
+// checked at run time); otherwise every System uses the scalar kernels.
 bool wide_kernels_supported();
 
 class System {
