@@ -7,7 +7,7 @@
 // --bed FILE: load the settled bed from FILE if it exists (no settling), else settle and save it
 // there, so two builds can be timed on the same bed (raw binary State in this program's own format).
 // The line before the last is the same rate by process CPU time (cpu_particle_steps_per_second),
-// before it `state_hash:`, a hash of the final state's bits. --scalar-kernels: the scalar pair kernel.
+// before it `state_hash:`, a hash of the final state's bits. --scalar-kernels: the scalar kernels only.
 #include <CLI/CLI.hpp>
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   app.add_option("--normal-law", law, "normal contact law (settling and timed steps): linear, hertz or walton_braun")
       ->check(CLI::IsMember({"linear", "hertz", "walton_braun"}));
   bool scalar_kernels = false;
-  app.add_flag("--scalar-kernels", scalar_kernels, "the scalar pair kernel only (Options::wide_kernels = false)");
+  app.add_flag("--scalar-kernels", scalar_kernels, "the scalar kernels only, no AVX2 path (Options::wide_kernels = false)");
   std::string bed;
   app.add_option("--bed", bed, "settled-bed file: loaded if it exists (no settling), else written after settling");
   CLI11_PARSE(app, argc, argv);
