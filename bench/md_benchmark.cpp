@@ -94,7 +94,7 @@ bool load_bed(const std::string& path, md::State& s) {
 }
 
 // FNV-1a (64 bit) over the bits of the final particle arrays and contacts: two runs on the same bed
-// print the same hash iff their results are bitwise the same (e.g. --scalar-kernels against the default).
+// print the same hash if their results are bitwise the same (e.g. --scalar-kernels against the default).
 std::uint64_t state_hash(const md::System& sys) {
   std::uint64_t h = 1469598103934665603ull;
   const auto add = [&h](const void* data, std::size_t bytes) {
