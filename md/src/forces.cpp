@@ -1,8 +1,11 @@
 // The force loop over the pairs, and contacts(): the contact forces of the last evaluation.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
+#include "disk_kernel_wide.hpp"
 #include "force_kernels.hpp"
 
 namespace janssen::md {
@@ -30,6 +33,25 @@ void System::Impl::ellipse_pair_past_rejection(std::size_t k, double dt, double*
 template <class S>
 void System::Impl::pair_forces(double dt) {
   const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(active.size());
+  if constexpr (std::is_same_v<S, detail::DiskLinear>) {
+    if (wide_disk_kernel) {
+      // Blocks of B pairs, four at a time: each pair writes its own records only, so neither the
+      // split nor the order changes a bit.
+      const detail::DiskPairArrays d{pair_i.data(), pair_j.data(), wide_pos.data(), wide_vel.data(), spring.data(), pair_force.data(),
+                                     pair_view.data(), pair_touch.data(), laws.linear.stiffness,
+                                     laws.linear.damping, laws.linear.tangential_stiffness,
+                                     laws.linear.clamp_attractive, laws.pair_tangential.damping,
+                                     laws.pair_tangential.friction,
+                                     laws.pair_tangential.slip == TangentialSlip::reset_to_cap, dt};
+      constexpr std::ptrdiff_t B = 64;  // pairs per call
+      const std::ptrdiff_t nb = (np + B - 1) / B;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t b = 0; b < nb; ++b)
+        detail::disk_linear_pairs_avx2(d, &active[static_cast<std::size_t>(b * B)],
+                                       static_cast<std::size_t>(std::min(B, np - b * B)));
+      return;
+    }
+  }
 #pragma omp for schedule(static)
   for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
     const std::size_t k = active[static_cast<std::size_t>(kk)];

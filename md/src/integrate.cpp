@@ -9,6 +9,7 @@
 
 #include <omp.h>
 
+#include "disk_kernel_wide.hpp"
 #include "force_kernels.hpp"
 
 namespace janssen::md {
@@ -30,7 +31,40 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
     p.angle[q] += p.omega[q] * dt;
     const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
     my_max = std::max(my_max, dx * dx + dy * dy);
+    if constexpr (!S::is_ellipse)
+      if (wide_disk_kernel) {
+        wide_pos[q].v[0] = p.x[q];
+        wide_pos[q].v[1] = p.y[q];
+        wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+      }
   };
+  const detail::MoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                             p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(), p.inertia.data(),
+                             x_build.data(), y_build.data(), wide_disk_kernel ? wide_pos.data() : nullptr,
+                             wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
+  if constexpr (!S::is_ellipse) {
+    if (wide_moves) {
+      // Blocks of B awake entries; a block of consecutive particles moves four at a time
+      // (kick_drift_avx2, the same operations per particle), any other one by move.
+      constexpr std::ptrdiff_t B = 64;
+      const std::ptrdiff_t nblocks = (na + B - 1) / B;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
+        const std::size_t first = static_cast<std::size_t>(blk * B);
+        const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
+        const std::uint32_t q0 = awake[first];
+        bool consecutive = true;
+        for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
+        std::size_t done = 0;
+        if (consecutive) {
+          done = count / 4 * 4;
+          my_max = detail::kick_drift_avx2(m, q0, count / 4, my_max);
+        }
+        for (std::size_t l = done; l < count; ++l) move(awake[first + l]);
+      }
+      return;
+    }
+  }
   if constexpr (S::is_ellipse) {
     constexpr int B = kShapeBlock;
     const std::ptrdiff_t nblocks = (na + B - 1) / B;
@@ -38,9 +72,14 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
     for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
       const std::ptrdiff_t first = blk * B, count = std::min<std::ptrdiff_t>(B, na - first);
       double two_angle[B] = {}, s2[B], c2[B];
+      const std::uint32_t q0 = awake[static_cast<std::size_t>(first)];
+      bool consecutive = wide_moves && count == B;
+      for (std::ptrdiff_t l = 1; l < count && consecutive; ++l)
+        consecutive = awake[static_cast<std::size_t>(first + l)] == q0 + static_cast<std::uint32_t>(l);
+      if (consecutive) my_max = detail::kick_drift_avx2(m, q0, B / 4, my_max);  // move, four at a time
       for (std::ptrdiff_t l = 0; l < count; ++l) {
         const std::size_t q = awake[static_cast<std::size_t>(first + l)];
-        move(q);
+        if (!consecutive) move(q);
         two_angle[l] = 2.0 * p.angle[q];
       }
       detail::sin_cos_batch<B>(two_angle, s2, c2);
@@ -63,11 +102,17 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
   const Integrator integ = options.integrator;
   const std::size_t nw = walls.size();
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+  if (wide_moves && integ == Integrator::velocity_verlet) {
+    forces_and_kick_wide<S>(dt, half);
+    return;
+  }
 #pragma omp for schedule(static)
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
     const std::size_t q = awake[static_cast<std::size_t>(qq)];
+    // particle_forces; the walls of a wall_far particle would write the clear records they hold and add nothing
     double fx, fy, t;
-    particle_forces<S>(q, dt, nw ? &wall_spring[q * nw] : nullptr, nw ? &wall_hist[q * nw] : nullptr, fx, fy, t);
+    gather_pair_forces_padded(q, fx, fy, t);
+    if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
     p.fx[q] = fx;
     p.fy[q] = fy;
     p.torque[q] = t;
@@ -97,8 +142,69 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
       const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
       my_max = std::max(my_max, dx * dx + dy * dy);
     }
+    if constexpr (!S::is_ellipse)
+      if (wide_disk_kernel) {  // the Euler schemes also move x, y
+        wide_pos[q].v[0] = p.x[q];
+        wide_pos[q].v[1] = p.y[q];
+        wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+      }
   }
   // implicit barrier: forces and thread_max complete before the next step reads them
+}
+
+void System::Impl::fill_wide_rows() {
+  wide_pos.resize(p.size());
+  wide_vel.resize(p.size());
+  for (std::size_t q = 0; q < p.size(); ++q) set_wide_rows(q);
+}
+
+// forces_and_kick for velocity Verlet with the wide kernels (any shape): blocks of B awake entries; in a
+// block of consecutive particles the pair sums (pair_sums_avx2), the walls of the particles near
+// one (add_wall_forces, after the pairs and gravity as in particle_forces) and the kick (kick_avx2)
+// run four particles at a time, the same operations per particle; any other block particle by particle.
+template <class S>
+void System::Impl::forces_and_kick_wide(double dt, double half) {
+  const std::size_t nw = walls.size();
+  const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+  const detail::SumArrays sums{pair_force.data(), gather_slots.data(), rev_start.data(), rev_pair.data(),
+                                   start.data(), p.mass.data(), material.gravity, p.fx.data(), p.fy.data(),
+                                   p.torque.data()};
+  const detail::MoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                             p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(), p.inertia.data(),
+                             x_build.data(), y_build.data(), wide_disk_kernel ? wide_pos.data() : nullptr,
+                             wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
+  const auto one = [&](std::size_t q) {
+    double fx, fy, t;
+    gather_pair_forces_padded(q, fx, fy, t);
+    if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
+    p.fx[q] = fx;
+    p.fy[q] = fy;
+    p.torque[q] = t;
+    const double im = half / p.mass[q];
+    p.vx[q] += fx * im;
+    p.vy[q] += fy * im;
+    p.omega[q] += t * (half / p.inertia[q]);
+    if (wide_disk_kernel) wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+  };
+  constexpr std::ptrdiff_t B = 64;
+  const std::ptrdiff_t nblocks = (na + B - 1) / B;
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
+    const std::size_t first = static_cast<std::size_t>(blk * B);
+    const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
+    const std::uint32_t q0 = awake[first];
+    bool consecutive = true;
+    for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
+    std::size_t done = 0;
+    if (consecutive) {
+      done = count / 4 * 4;
+      detail::pair_sums_avx2(sums, q0, count / 4);
+      for (std::size_t q = q0; q < q0 + done; ++q)
+        if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], p.fx[q], p.fy[q], p.torque[q]);
+      detail::kick_avx2(m, q0, count / 4);
+    }
+    for (std::size_t l = done; l < count; ++l) one(awake[first + l]);
+  }
 }
 
 double System::Impl::thread_max_disp2(int nthreads) const {
@@ -127,6 +233,8 @@ void System::Impl::run(std::uint64_t nsteps) {
   if (!neighbours_valid) rebuild();
   if (!activity_valid) refresh_activity<S>();
   else if (!activity_changes.empty()) update_activity<S>();
+  if (wide_disk_kernel) fill_wide_rows();
+  if (wall_far_stale) mark_far_walls();
   // Team size from the awake count at entry (Options::min_awake_per_thread): a few barriers per step
   // cost more than the work of a small awake set. Results do not depend on it.
   int nthreads = options.threads;
@@ -153,6 +261,7 @@ void System::Impl::run(std::uint64_t nsteps) {
         {
           rebuild();
           refresh_activity<S>();
+          mark_far_walls();
         }
       }
       pair_forces<S>(dt);

@@ -37,7 +37,25 @@ void System::Impl::rebuild() {
   build_skin = options.neighbour_skin;
   max_disp2 = 0;
   neighbours_valid = true;
+  wall_far_stale = true;
   ++rebuilds;
+}
+
+void System::Impl::mark_far_walls() {
+  const std::size_t n = p.size(), nw = walls.size();
+  const double skin = build_skin;
+  const auto clear = [](double v) { return v == 0.0 && !std::signbit(v); };  // +0.0, as the kernels write
+  wall_far.assign(n, 0);
+  for (std::size_t q = 0; q < n; ++q) {
+    bool far = true;
+    for (std::size_t w = 0; w < nw && far; ++w) {
+      const std::size_t slot = q * nw + w;
+      const double dist = walls[w].nx * x_build[q] + walls[w].ny * y_build[q] - walls[w].offset;
+      far = dist >= p.a[q] + skin && clear(wall_spring[slot]) && clear(wall_hist[slot]) && wall_touch[slot] == 0;
+    }
+    wall_far[q] = far ? 1 : 0;
+  }
+  wall_far_stale = false;
 }
 
 // The cell list of every particle, cells of side h >= 2 max a + skin (the longest cutoff): sc_cell_of,
@@ -260,6 +278,20 @@ void System::Impl::index_partners() {
   rev_pair.resize(np);
   std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
   for (std::size_t k = 0; k < np; ++k) rev_pair[fill[pair_j[k]]++] = static_cast<std::uint32_t>(k);
+  // Padding records after the pairs: x - (+0) = x and x + (-0) = x for every double x.
+  pair_force.resize(np);
+  pair_force.push_back(PairForce{0.0, 0.0, 0.0, -0.0});    // np: a partner below (fx, fy subtracted, tj added)
+  pair_force.push_back(PairForce{-0.0, -0.0, -0.0, 0.0});  // np + 1: a partner above (fx, fy, ti added)
+  const auto pad_below = static_cast<std::uint32_t>(np), pad_above = static_cast<std::uint32_t>(np + 1);
+  gather_slots.resize(n * 2 * kGatherSlots);
+  for (std::size_t q = 0; q < n; ++q) {
+    std::uint32_t* slot = &gather_slots[q * 2 * kGatherSlots];
+    for (std::uint32_t s = 0; s < kGatherSlots; ++s) {
+      const std::uint32_t r = rev_start[q] + s, k = start[q] + s;
+      slot[s] = r < rev_start[q + 1] ? rev_pair[r] : pad_below;
+      slot[kGatherSlots + s] = k < start[q + 1] ? k : pad_above;
+    }
+  }
 }
 
 }  // namespace janssen::md

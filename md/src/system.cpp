@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "disk_kernel_wide.hpp"
 #include "system_impl.hpp"
 
 namespace janssen::md {
@@ -103,6 +104,9 @@ void System::Impl::configure() {
   material.validate();
   options.validate();
   laws = make_contact_laws(material, options);
+  wide_disk_kernel = options.wide_kernels && shape == ShapeKind::disk && laws.normal_law == NormalLaw::linear &&
+                     detail::cpu_has_avx2();
+  wide_moves = options.wide_kernels && detail::cpu_has_avx2();
   // The bounds over the particles present (a = b = 1 while empty; the disk values do not depend on size).
   min_contact_time = detail::contact_time(material, laws, 1.0, 1.0);
   min_stable_step = detail::stable_time_step(material, laws, 1.0, 1.0);
@@ -124,6 +128,8 @@ double pair_contact_time(const Material& material, double a, double b, const Opt
   material.validate();
   return detail::contact_time(material, make_contact_laws(material, options), a, b);
 }
+
+bool wide_kernels_supported() { return detail::cpu_has_avx2(); }
 
 double pair_stable_time_step(const Material& material, double a, double b, const Options& options) {
   material.validate();

@@ -58,6 +58,11 @@ using EllipseWaltonBraun = Kernel<EllipseShape, NormalLaw::walton_braun>;
   X(detail::DiskLinear) X(detail::DiskHertz) X(detail::DiskWaltonBraun) X(detail::EllipseLinear) \
       X(detail::EllipseHertz) X(detail::EllipseWaltonBraun)
 
+// Four doubles on a 32-byte boundary (the wide disk kernel's particle rows).
+struct alignas(32) Row4 {
+  double v[4];
+};
+
 // Per-pair result of the force loop: force on i and the torques on i and j.
 struct PairForce {
   double fx, fy, ti, tj;
@@ -105,6 +110,12 @@ struct System::Impl {
   std::vector<ContactView> pair_view;
   std::vector<std::uint32_t> pair_touch;  // not char: char stores alias everything
   std::vector<std::uint32_t> rev_start, rev_pair;  // pairs (k) where particle is j, sorted by i
+  // Per particle q, 2 kGatherSlots pair indices: its first kGatherSlots pairs with partners below
+  // (rev_pair order), then above (start order), padded with the records pair_force[np] (below) and
+  // pair_force[np + 1] (above), whose terms leave a sum unchanged: gather_pair_forces_padded sums
+  // a fixed count without a loop exit to mispredict.
+  static constexpr std::uint32_t kGatherSlots = 4;
+  std::vector<std::uint32_t> gather_slots;
   std::vector<double> x_build, y_build;
   double max_disp2 = 0;  // of the last drift, relative to the build positions
 
@@ -113,6 +124,27 @@ struct System::Impl {
   std::vector<double> wall_hist;
   std::vector<ContactView> wall_view;
   std::vector<std::uint32_t> wall_touch;
+
+  // configure(): pair_forces runs the AVX2 disk kernel (disk_kernel_wide.hpp): disks, linear law,
+  // Options::wide_kernels and a CPU with AVX2.
+  bool wide_disk_kernel = false;
+  // configure(): the per-particle sums, half-kicks and drift four particles at a time (MoveArrays,
+  // SumArrays): Options::wide_kernels and a CPU with AVX2, any shape and law.
+  bool wide_moves = false;
+  // Copies for the wide kernel, kept by run() while wide_disk_kernel: (x, y, a, 0) and (vx, vy, omega, 0).
+  std::vector<detail::Row4> wide_pos, wide_vel;
+  void fill_wide_rows();
+  void set_wide_rows(std::size_t q) {
+    wide_pos[q] = detail::Row4{{p.x[q], p.y[q], p.a[q], 0.0}};
+    wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+  }
+
+  // Particles that touch no wall before the next rebuild: every wall at least a + skin away at the
+  // build positions (a particle moves at most skin/2 between rebuilds) and their wall records clear
+  // (+0.0, not touching), so that forces_and_kick may skip their walls. Marked by run() after a rebuild.
+  std::vector<std::uint8_t> wall_far;
+  bool wall_far_stale = true;
+  void mark_far_walls();
 
   bool view_fresh = false;  // pair/wall views belong to the last force evaluation of the state
 
@@ -208,6 +240,11 @@ struct System::Impl {
                                                 double* hist_k);
   JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces(std::size_t q, double& fx_out, double& fy_out,
                                                    double& t_out) const;
+  JANSSEN_MD_ALWAYS_INLINE void gather_pair_forces_padded(std::size_t q, double& fx_out, double& fy_out,
+                                                          double& t_out) const;
+  template <class S>
+  JANSSEN_MD_ALWAYS_INLINE void add_wall_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q,
+                                                double& fx, double& fy, double& t);
   template <class S>
   void particle_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q, double& fx_out,
                        double& fy_out, double& t_out);
@@ -251,6 +288,8 @@ struct System::Impl {
   void kick_drift(double dt, double half, double& my_max);  // velocity Verlet's first half
   template <class S>
   void forces_and_kick(double dt, double half, double& my_max);
+  template <class S>
+  void forces_and_kick_wide(double dt, double half);
   double thread_max_disp2(int nthreads) const;
   void check_finite(std::uint64_t nsteps) const;
 };
