@@ -202,15 +202,8 @@ double intensity_se_log(const Plateau& pl) {
   return std::sqrt(std::max(v, 0.0));
 }
 
-// One bootstrap replicate: the same estimate (resolved options, mu_I method fixed) on a drawn silo.
-BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& options) {
-  BootstrapReplicate r;
-  Plateau pl;
-  try {
-    pl = plateau_estimate(silo.wall, silo.sections, options.scan);
-  } catch (const std::exception&) {
-    return r;  // every quantity left out
-  }
+// The wall group of a replicate (kappa_K, I_K, mu_I, intensity) from its plateau.
+void wall_group(const Plateau& pl, BootstrapReplicate& r) {
   const int wall_q[4] = {0, 1, 3, 6};
   const double wall_v[4] = {pl.kappa_K.value, pl.I_K.value, pl.mu_I.value,
                             pl.I_K.value * pl.mu_I.value * pl.mu_I.value};
@@ -221,6 +214,30 @@ BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& 
     r.log_value[wall_q[i]] = std::log(wall_v[i]);
     r.se_log[wall_q[i]] = wall_se[i];
   }
+}
+
+// A replicate of the shear world: the plateau only (the wall group; alpha and the derived
+// quantities left out).
+BootstrapReplicate replicate_wall_group(const SyntheticSilo& silo, const Options& options) {
+  BootstrapReplicate r;
+  try {
+    wall_group(plateau_estimate(silo.wall, silo.sections, options.scan), r);
+  } catch (const std::exception&) {
+    // every quantity left out
+  }
+  return r;
+}
+
+// One bootstrap replicate: the same estimate (resolved options, mu_I method fixed) on a drawn silo.
+BootstrapReplicate replicate_estimate(const SyntheticSilo& silo, const Options& options) {
+  BootstrapReplicate r;
+  Plateau pl;
+  try {
+    pl = plateau_estimate(silo.wall, silo.sections, options.scan);
+  } catch (const std::exception&) {
+    return r;  // every quantity left out
+  }
+  wall_group(pl, r);
   bool runaway = false;
   try {
     const JanssenFit fit = fit_janssen(silo.sections, options.fit);
@@ -285,8 +302,23 @@ void parameters(Summary& s, const CrossSections& sections, const Options& option
     for (int q = 0; q < kQuantities; ++q) logv[q] = std::log(J.value[q]);
     const BootstrapTResult b = bootstrap_t(silo, options.intervals.bootstrap_samples, options.intervals.seed, logv,
                                            [&rep](const SyntheticSilo& x) { return replicate_estimate(x, rep); });
+    // The intensity's t* from the shear world: the same model with mu_m = mean(G_h) / kappa_K, G's
+    // law from G's own windows instead of alpha (docs/estimation.md, "Shear world").
+    BootstrapTResult shear = b;
+    if (options.intervals.shear_world) try {
+      const double mu_m_shear = s.plateau.G_mean / kK;
+      const SyntheticSiloOptions silo_shear =
+          bootstrap_silo_options(sections, kK, IK, mu_m_shear, muI, options.intervals.cell);
+      shear = bootstrap_t(silo_shear, options.intervals.bootstrap_samples, options.intervals.seed, logv,
+                          [&rep](const SyntheticSilo& x) { return replicate_wall_group(x, rep); });
+      s.interval_shear_mu_m = mu_m_shear;
+    } catch (const std::invalid_argument& e) {
+      s.notes.push_back(std::string("interval bootstrap, shear world: ") + e.what() +
+                        "; the intensity's interval is drawn at the fitted mu_m");
+    }
     for (int q = 0; q < kQuantities; ++q) {
-      const std::array<double, 2> ends = bootstrap_t_interval(J.value[q], J.se_log[q], b.t_lo[q], b.t_hi[q]);
+      const BootstrapTResult& bq = q == 6 ? shear : b;
+      const std::array<double, 2> ends = bootstrap_t_interval(J.value[q], J.se_log[q], bq.t_lo[q], bq.t_hi[q]);
       out[q]->lower = ends[0];
       out[q]->upper = ends[1];
     }

@@ -185,6 +185,11 @@ Plateau plateau_estimate(const WallContacts& wall, const CrossSections& sections
     if (h >= options.plateau_lo * (1 - 1e-12) && h <= options.plateau_hi * (1 + 1e-12)) p.h_used.push_back(h);
   std::vector<WindowSeries> series;
   for (double h : p.h_used) series.push_back(moving_averages(wall, sections, h, window_options(options)));
+  for (const WindowSeries& w : series) {
+    long double sum = 0;
+    for (double g : w.G) sum += g;
+    p.G_mean += static_cast<double>(sum / static_cast<long double>(w.size())) / static_cast<double>(series.size());
+  }
   p.block_x0 = series.front().x_begin.empty() ? sections.x.front() : series.front().x_begin.front();
   p.block_x1 = options.x_end < 0 ? sections.x.back() : options.x_end;
   p.blocks = options.jackknife_blocks > 0

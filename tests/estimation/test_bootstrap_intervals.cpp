@@ -6,6 +6,7 @@
 #include <set>
 
 #include "janssen/estimation/bootstrap_intervals.hpp"
+#include "janssen/estimation/moving_average.hpp"
 #include "janssen/estimation/procedure.hpp"
 #include "janssen/estimation/synthetic.hpp"
 
@@ -233,4 +234,65 @@ TEST_CASE("estimate: at 5 R every bootstrap-t interval is positive and brackets 
   CHECK(std::isfinite(s.mu_m.upper));
   CHECK(std::isfinite(s.kappa.upper));
   CHECK(std::isfinite(s.lambda.upper));
+}
+
+TEST_CASE("estimate: the intensity's bootstrap-t interval is drawn from the shear world, mu_m = mean(G_h) / kappa_K",
+          "[estimation][bootstrap]") {
+  const SyntheticSilo silo = shallow_silo(20260616);
+  Options o = fast_options(39);
+  const Summary on = estimate(silo.wall, silo.sections, o);
+  o.intervals.shear_world = false;
+  const Summary off = estimate(silo.wall, silo.sections, o);
+  INFO(on.message);
+  REQUIRE(on.have_parameters);
+  REQUIRE(on.interval_method == IntervalMethod::bootstrap_t);
+  // Plateau::G_mean: the mean over the plateau h of the mean G window.
+  ScanOptions scan = o.scan;
+  scan.x_begin = on.x_min;
+  scan.friction_ratio = on.plateau.mu_I_method;
+  MovingAverageOptions m;
+  m.x_begin = scan.x_begin;
+  double G_mean = 0;
+  for (double h : on.plateau.h_used) {
+    const WindowSeries w = moving_averages(silo.wall, silo.sections, h, m);
+    double sum = 0;
+    for (double g : w.G) sum += g;
+    G_mean += sum / static_cast<double>(w.size()) / static_cast<double>(on.plateau.h_used.size());
+  }
+  CHECK(on.plateau.G_mean == Approx(G_mean).epsilon(1e-12));
+  const double kK = on.kappa_K.value, IK = on.I_K.value, muI = on.mu_I.value;
+  CHECK(on.interval_shear_mu_m == Approx(G_mean / kK).epsilon(1e-12));
+  CHECK(off.interval_shear_mu_m == 0);
+  // The rule: the intensity's t* order statistics from B plateau-only replicates of the model at
+  // (kappa_K, I_K, mu_m = G_mean / kappa_K, mu_I), seeds bootstrap_seed(seed, b), centred at the
+  // estimate I = I_K mu_I^2 (the drawn model's own intensity).
+  const double I = on.intensity.value, se_log = on.intensity.se / I;
+  std::array<double, kQuantities> centre{};
+  centre[6] = std::log(I);
+  const BootstrapTResult t = bootstrap_t(bootstrap_silo_options(silo.sections, kK, IK, G_mean / kK, muI), 39,
+                                         o.intervals.seed, centre, [&scan](const SyntheticSilo& x) {
+                                           BootstrapReplicate r;
+                                           const Plateau p = plateau_estimate(x.wall, x.sections, scan);
+                                           const double v = p.I_K.value * p.mu_I.value * p.mu_I.value;
+                                           const double var = p.cov[1][1] / (p.I_K.value * p.I_K.value) +
+                                                              4 * p.cov[2][2] / (p.mu_I.value * p.mu_I.value) +
+                                                              4 * p.cov[1][2] / (p.I_K.value * p.mu_I.value);
+                                           r.ok[6] = true;
+                                           r.log_value[6] = std::log(v);
+                                           r.se_log[6] = std::sqrt(var);
+                                           return r;
+                                         });
+  REQUIRE(t.used[6] >= 38);
+  const std::array<double, 2> ends = bootstrap_t_interval(I, se_log, t.t_lo[6], t.t_hi[6]);
+  CHECK(on.intensity.lower == Approx(ends[0]).epsilon(1e-9));
+  CHECK(on.intensity.upper == Approx(ends[1]).epsilon(1e-9));
+  CHECK((on.intensity.lower != off.intensity.lower && on.intensity.upper != off.intensity.upper));
+  CHECK(on.intensity.value == off.intensity.value);
+  CHECK(on.intensity.se == off.intensity.se);
+  // The other seven keep the fitted model's intervals, bit for bit.
+  for (auto q : {&Summary::kappa_K, &Summary::I_K, &Summary::mu_m, &Summary::mu_I, &Summary::alpha, &Summary::kappa,
+                 &Summary::lambda}) {
+    CHECK((on.*q).lower == (off.*q).lower);
+    CHECK((on.*q).upper == (off.*q).upper);
+  }
 }

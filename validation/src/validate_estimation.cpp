@@ -246,6 +246,11 @@ int main(int argc, char** argv) {
       ->check(janssen::cli::check_option::integer_range(19, 100000));
   std::uint64_t interval_seed = 20260615;
   app.add_option("--interval-seed", interval_seed, "interval bootstrap seed of replicate 0; replicate r uses seed + r");
+  std::string shear_world = "on";
+  app.add_option("--shear-world", shear_world,
+                 "on (default): the intensity's t* from the shear world (mu_m = mean(G_h) / kappa_K); off: from the "
+                 "fitted model")
+      ->check(janssen::cli::check_option::one_of({"on", "off"}));
   int jackknife_blocks = 0;
   app.add_option("--jackknife-blocks", jackknife_blocks, "jackknife blocks B (default 0: automatic)");
   std::string plateau;
@@ -299,6 +304,7 @@ int main(int argc, char** argv) {
   options.intervals.method = interval_method == "jackknife" ? IntervalMethod::jackknife : IntervalMethod::bootstrap_t;
   options.intervals.bootstrap_samples = interval_samples;
   options.intervals.seed = interval_seed;
+  options.intervals.shear_world = shear_world == "on";
   if (!sets_text.empty()) {
     const int status = table_mode(sets_text, depths_text, replicates, seed, options, dump);
     if (dump) std::fclose(dump);

@@ -61,6 +61,9 @@ struct IntervalOptions {
   int bootstrap_samples = 199;     // B silos drawn (bootstrap_t); order statistics 5 and 195 at B = 199
   std::uint64_t seed = 20260615;   // replicate b draws with bootstrap_seed(seed, b)
   double cell = 0.01;              // cell length of the drawn silos (units of R)
+  // The intensity's t* from a second set of B replicates (plateau only, the same seeds) drawn at
+  // mu_m = mean(G_h) / kappa_K, the shear law of G's own windows, instead of mu_m from alpha.
+  bool shear_world = true;
   // Throws std::invalid_argument naming the field: bootstrap_samples >= 19, cell finite > 0.
   void validate() const;
 };
@@ -131,6 +134,7 @@ struct Summary {
   // fit ran away: the wall group and intensity keep jackknife intervals).
   IntervalMethod interval_method = IntervalMethod::jackknife;
   int interval_bootstrap_samples = 0;  // B drawn (0: jackknife)
+  double interval_shear_mu_m = 0;      // mu_m of the shear world (0: not drawn)
 
   double mu_m_deterministic = 0;  // 1 / (alpha kappa_K): what classical Janssen would infer
   std::vector<ScanRow> scan;

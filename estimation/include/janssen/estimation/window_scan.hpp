@@ -90,6 +90,9 @@ struct Plateau {
   Estimate kappa_K, I_K, mu_I;   // log-scale t_{B-1} intervals
   FrictionRatioMethod mu_I_method = FrictionRatioMethod::sd_ratio;
   double cov[3][3] = {};         // covariance of (kappa_K, I_K, mu_I): v_i v_j x jackknife cov of the logs
+  // Mean of the plateau h's mean G windows (the moment estimate of kappa = kappa_K mu_m, E G_h = kappa);
+  // the shear law of the interval bootstrap's second world (procedure.hpp).
+  double G_mean = 0;
 };
 
 // The block holding depth x: floor((x - block_x0) / (block_x1 - block_x0) B), clamped to [0, B - 1].
