@@ -15,6 +15,8 @@
 // other; only when those are not finite does it enter with log alpha* = +inf and log mu_m*,
 // log kappa*, log lambda* = -inf (these fall with alpha). A replicate whose plateau fails, or a
 // quantity whose se* is not finite and > 0, is left out of that quantity's t* (counted in `used`).
+// The procedure draws the intensity's t* from a second model, mu_m = mean(G_h) / kappa_K
+// (procedure.hpp, IntervalOptions::shear_world; docs/estimation.md, "Shear world (measured)").
 #include <array>
 #include <cstdint>
 #include <functional>

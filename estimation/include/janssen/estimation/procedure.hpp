@@ -19,7 +19,8 @@
 //  5. derived kappa = kappa_K mu_m, I = I_K mu_I^2, lambda = kappa / I and mu_m by the delta method
 //     on the log scale (central differences) with that covariance; the standard errors are these
 //     jackknife ones; the 95% intervals (options.intervals): bootstrap_t (default), the studentized
-//     parametric bootstrap of bootstrap_intervals.hpp around the same se, or jackknife,
+//     parametric bootstrap of bootstrap_intervals.hpp around the same se (the intensity's t* drawn
+//     at mu_m = mean(G_h) / kappa_K: IntervalOptions::shear_world), or jackknife,
 //     value x exp(-/+ t se / value) with t the Student-t quantile at B - 1 degrees of freedom; with
 //     grain_scale = R / sqrt(a b) > 0 also I_K_grain = I_K R / sqrt(a b) and intensity_grain
 //     (intensities per grain length instead of per half-width: comparable between silo widths);
