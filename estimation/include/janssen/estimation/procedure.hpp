@@ -19,7 +19,8 @@
 //  5. derived kappa = kappa_K mu_m, I = I_K mu_I^2, lambda = kappa / I and mu_m by the delta method
 //     on the log scale (central differences) with that covariance; the standard errors are these
 //     jackknife ones; the 95% intervals (options.intervals): bootstrap_t (default), the studentized
-//     parametric bootstrap of bootstrap_intervals.hpp around the same se, or jackknife,
+//     parametric bootstrap of bootstrap_intervals.hpp around the same se (the intensity's t* drawn
+//     at mu_m = mean(G_h) / kappa_K: IntervalOptions::shear_world), or jackknife,
 //     value x exp(-/+ t se / value) with t the Student-t quantile at B - 1 degrees of freedom; with
 //     grain_scale = R / sqrt(a b) > 0 also I_K_grain = I_K R / sqrt(a b) and intensity_grain
 //     (intensities per grain length instead of per half-width: comparable between silo widths);
@@ -61,6 +62,9 @@ struct IntervalOptions {
   int bootstrap_samples = 199;     // B silos drawn (bootstrap_t); order statistics 5 and 195 at B = 199
   std::uint64_t seed = 20260615;   // replicate b draws with bootstrap_seed(seed, b)
   double cell = 0.01;              // cell length of the drawn silos (units of R)
+  // The intensity's t* from a second set of B replicates (plateau only, the same seeds) drawn at
+  // mu_m = mean(G_h) / kappa_K, the shear law of G's own windows, instead of mu_m from alpha.
+  bool shear_world = true;
   // Throws std::invalid_argument naming the field: bootstrap_samples >= 19, cell finite > 0.
   void validate() const;
 };
@@ -131,6 +135,7 @@ struct Summary {
   // fit ran away: the wall group and intensity keep jackknife intervals).
   IntervalMethod interval_method = IntervalMethod::jackknife;
   int interval_bootstrap_samples = 0;  // B drawn (0: jackknife)
+  double interval_shear_mu_m = 0;      // mu_m of the shear world (0: not drawn)
 
   double mu_m_deterministic = 0;  // 1 / (alpha kappa_K): what classical Janssen would infer
   std::vector<ScanRow> scan;
