@@ -198,18 +198,40 @@ __attribute__((target("avx2"))) void disk_linear_pairs_avx2(const DiskPairArrays
   pairs<1>(d, last);
 }
 
+namespace {
+// The half-kick of particles q..q+3, the scalar one's operations: v += F (half / m),
+// omega += torque (half / I); the new velocities are returned in vx, vy, om.
+__attribute__((target("avx2"), always_inline)) inline void half_kick4(const MoveArrays& m, std::size_t q,
+                                                                      __m256d half, __m256d& vx, __m256d& vy,
+                                                                      __m256d& om) {
+  const __m256d im = _mm256_div_pd(half, _mm256_loadu_pd(m.mass + q));
+  vx = _mm256_add_pd(_mm256_loadu_pd(m.vx + q), _mm256_mul_pd(_mm256_loadu_pd(m.fx + q), im));
+  vy = _mm256_add_pd(_mm256_loadu_pd(m.vy + q), _mm256_mul_pd(_mm256_loadu_pd(m.fy + q), im));
+  om = _mm256_add_pd(_mm256_loadu_pd(m.omega + q),
+                     _mm256_mul_pd(_mm256_loadu_pd(m.torque + q), _mm256_div_pd(half, _mm256_loadu_pd(m.inertia + q))));
+}
+
+// Rows (vx, vy, omega, 0) of particles q..q+3 into m.vel.
+__attribute__((target("avx2"), always_inline)) inline void velocity_rows4(const MoveArrays& m, std::size_t q,
+                                                                          __m256d vx, __m256d vy, __m256d om) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d t0 = _mm256_unpacklo_pd(vx, vy), t1 = _mm256_unpackhi_pd(vx, vy);
+  const __m256d t2 = _mm256_unpacklo_pd(om, zero), t3 = _mm256_unpackhi_pd(om, zero);
+  _mm256_store_pd(m.vel[q].v, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_store_pd(m.vel[q + 1].v, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_store_pd(m.vel[q + 2].v, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_store_pd(m.vel[q + 3].v, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+}  // namespace
+
 __attribute__((target("avx2"))) double kick_drift_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4,
                                                             double my_max) {
-  const __m256d dt = _mm256_set1_pd(m.dt), half = _mm256_set1_pd(m.half), zero = _mm256_setzero_pd();
+  const __m256d dt = _mm256_set1_pd(m.dt), half = _mm256_set1_pd(m.half);
   __m256d mx = _mm256_set1_pd(my_max);
   for (std::size_t c = 0; c < n4; ++c) {
     const std::size_t q = q0 + 4 * c;
-    const __m256d im = _mm256_div_pd(half, _mm256_loadu_pd(m.mass + q));
-    const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(m.vx + q), _mm256_mul_pd(_mm256_loadu_pd(m.fx + q), im));
-    const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(m.vy + q), _mm256_mul_pd(_mm256_loadu_pd(m.fy + q), im));
-    const __m256d om = _mm256_add_pd(_mm256_loadu_pd(m.omega + q),
-                                     _mm256_mul_pd(_mm256_loadu_pd(m.torque + q),
-                                                   _mm256_div_pd(half, _mm256_loadu_pd(m.inertia + q))));
+    __m256d vx, vy, om;
+    half_kick4(m, q, half, vx, vy, om);
     const __m256d x = _mm256_add_pd(_mm256_loadu_pd(m.x + q), _mm256_mul_pd(vx, dt));
     const __m256d y = _mm256_add_pd(_mm256_loadu_pd(m.y + q), _mm256_mul_pd(vy, dt));
     _mm256_storeu_pd(m.vx + q, vx);
@@ -229,12 +251,7 @@ __attribute__((target("avx2"))) double kick_drift_avx2(const MoveArrays& m, std:
     _mm_storeu_pd(m.pos[q + 1].v, _mm256_castpd256_pd128(xy13));
     _mm_storeu_pd(m.pos[q + 2].v, _mm256_extractf128_pd(xy02, 1));
     _mm_storeu_pd(m.pos[q + 3].v, _mm256_extractf128_pd(xy13, 1));
-    const __m256d t0 = _mm256_unpacklo_pd(vx, vy), t1 = _mm256_unpackhi_pd(vx, vy);
-    const __m256d t2 = _mm256_unpacklo_pd(om, zero), t3 = _mm256_unpackhi_pd(om, zero);
-    _mm256_store_pd(m.vel[q].v, _mm256_permute2f128_pd(t0, t2, 0x20));
-    _mm256_store_pd(m.vel[q + 1].v, _mm256_permute2f128_pd(t1, t3, 0x20));
-    _mm256_store_pd(m.vel[q + 2].v, _mm256_permute2f128_pd(t0, t2, 0x31));
-    _mm256_store_pd(m.vel[q + 3].v, _mm256_permute2f128_pd(t1, t3, 0x31));
+    velocity_rows4(m, q, vx, vy, om);
   }
   alignas(32) double lanes[4];
   _mm256_store_pd(lanes, mx);
@@ -323,25 +340,16 @@ __attribute__((target("avx2"))) void pair_sums_avx2(const SumArrays& s, std::siz
 }
 
 __attribute__((target("avx2"))) void kick_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4) {
-  const __m256d half = _mm256_set1_pd(m.half), zero = _mm256_setzero_pd();
+  const __m256d half = _mm256_set1_pd(m.half);
   for (std::size_t c = 0; c < n4; ++c) {
     const std::size_t q = q0 + 4 * c;
-    const __m256d im = _mm256_div_pd(half, _mm256_loadu_pd(m.mass + q));
-    const __m256d vx = _mm256_add_pd(_mm256_loadu_pd(m.vx + q), _mm256_mul_pd(_mm256_loadu_pd(m.fx + q), im));
-    const __m256d vy = _mm256_add_pd(_mm256_loadu_pd(m.vy + q), _mm256_mul_pd(_mm256_loadu_pd(m.fy + q), im));
-    const __m256d om = _mm256_add_pd(_mm256_loadu_pd(m.omega + q),
-                                     _mm256_mul_pd(_mm256_loadu_pd(m.torque + q),
-                                                   _mm256_div_pd(half, _mm256_loadu_pd(m.inertia + q))));
+    __m256d vx, vy, om;
+    half_kick4(m, q, half, vx, vy, om);
     _mm256_storeu_pd(m.vx + q, vx);
     _mm256_storeu_pd(m.vy + q, vy);
     _mm256_storeu_pd(m.omega + q, om);
     if (!m.vel) continue;
-    const __m256d t0 = _mm256_unpacklo_pd(vx, vy), t1 = _mm256_unpackhi_pd(vx, vy);
-    const __m256d t2 = _mm256_unpacklo_pd(om, zero), t3 = _mm256_unpackhi_pd(om, zero);
-    _mm256_store_pd(m.vel[q].v, _mm256_permute2f128_pd(t0, t2, 0x20));
-    _mm256_store_pd(m.vel[q + 1].v, _mm256_permute2f128_pd(t1, t3, 0x20));
-    _mm256_store_pd(m.vel[q + 2].v, _mm256_permute2f128_pd(t0, t2, 0x31));
-    _mm256_store_pd(m.vel[q + 3].v, _mm256_permute2f128_pd(t1, t3, 0x31));
+    velocity_rows4(m, q, vx, vy, om);
   }
 }
 

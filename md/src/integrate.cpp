@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <omp.h>
 
@@ -13,6 +14,32 @@
 #include "force_kernels.hpp"
 
 namespace janssen::md {
+
+namespace {
+// The awake list in blocks of 64 entries, shared among the threads of the enclosing parallel
+// region: a block of consecutive particles q0, q0 + 1, ... (count of them) calls wide(q0, count / 4)
+// for its first count / 4 * 4 particles and one(q) for the rest; any other block one(q) per entry.
+template <class Wide, class One>
+void for_each_awake_block(const std::vector<std::uint32_t>& awake, Wide&& wide, One&& one) {
+  constexpr std::ptrdiff_t B = 64;
+  const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
+  const std::ptrdiff_t nblocks = (na + B - 1) / B;
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
+    const std::size_t first = static_cast<std::size_t>(blk * B);
+    const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
+    const std::uint32_t q0 = awake[first];
+    bool consecutive = true;
+    for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
+    std::size_t done = 0;
+    if (consecutive) {
+      done = count / 4 * 4;
+      wide(q0, count / 4);
+    }
+    for (std::size_t l = done; l < count; ++l) one(awake[first + l]);
+  }
+}
+}  // namespace
 
 // Velocity Verlet, first half: v += F dt/2m, x += v dt on the awake particles; my_max = the
 // thread's largest squared drift from the build positions [m^2]. Ellipses: in blocks of
@@ -44,24 +71,11 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
                              wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
   if constexpr (!S::is_ellipse) {
     if (wide_moves) {
-      // Blocks of B awake entries; a block of consecutive particles moves four at a time
-      // (kick_drift_avx2, the same operations per particle), any other one by move.
-      constexpr std::ptrdiff_t B = 64;
-      const std::ptrdiff_t nblocks = (na + B - 1) / B;
-#pragma omp for schedule(static)
-      for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
-        const std::size_t first = static_cast<std::size_t>(blk * B);
-        const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
-        const std::uint32_t q0 = awake[first];
-        bool consecutive = true;
-        for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
-        std::size_t done = 0;
-        if (consecutive) {
-          done = count / 4 * 4;
-          my_max = detail::kick_drift_avx2(m, q0, count / 4, my_max);
-        }
-        for (std::size_t l = done; l < count; ++l) move(awake[first + l]);
-      }
+      // Consecutive particles move four at a time (kick_drift_avx2, the same operations per
+      // particle), any other one by move.
+      for_each_awake_block(
+          awake, [&](std::uint32_t q0, std::size_t n4) { my_max = detail::kick_drift_avx2(m, q0, n4, my_max); },
+          move);
       return;
     }
   }
@@ -165,7 +179,6 @@ void System::Impl::fill_wide_rows() {
 template <class S>
 void System::Impl::forces_and_kick_wide(double dt, double half) {
   const std::size_t nw = walls.size();
-  const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
   const detail::SumArrays sums{pair_force.data(), gather_slots.data(), rev_start.data(), rev_pair.data(),
                                    start.data(), p.mass.data(), material.gravity, p.fx.data(), p.fy.data(),
                                    p.torque.data()};
@@ -186,25 +199,13 @@ void System::Impl::forces_and_kick_wide(double dt, double half) {
     p.omega[q] += t * (half / p.inertia[q]);
     if (wide_disk_kernel) wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
   };
-  constexpr std::ptrdiff_t B = 64;
-  const std::ptrdiff_t nblocks = (na + B - 1) / B;
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t blk = 0; blk < nblocks; ++blk) {
-    const std::size_t first = static_cast<std::size_t>(blk * B);
-    const std::size_t count = static_cast<std::size_t>(std::min(B, na - blk * B));
-    const std::uint32_t q0 = awake[first];
-    bool consecutive = true;
-    for (std::size_t l = 1; l < count; ++l) consecutive &= awake[first + l] == q0 + l;
-    std::size_t done = 0;
-    if (consecutive) {
-      done = count / 4 * 4;
-      detail::pair_sums_avx2(sums, q0, count / 4);
-      for (std::size_t q = q0; q < q0 + done; ++q)
-        if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], p.fx[q], p.fy[q], p.torque[q]);
-      detail::kick_avx2(m, q0, count / 4);
-    }
-    for (std::size_t l = done; l < count; ++l) one(awake[first + l]);
-  }
+  const auto wide = [&](std::uint32_t q0, std::size_t n4) {
+    detail::pair_sums_avx2(sums, q0, n4);
+    for (std::size_t q = q0; q < q0 + 4 * n4; ++q)
+      if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], p.fx[q], p.fy[q], p.torque[q]);
+    detail::kick_avx2(m, q0, n4);
+  };
+  for_each_awake_block(awake, wide, one);
 }
 
 double System::Impl::thread_max_disp2(int nthreads) const {
