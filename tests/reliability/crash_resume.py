@@ -5,15 +5,17 @@ Usage: crash_resume.py JANSSEN WORKDIR [--scene tiny] [--threads 2] [--kills 5] 
 
 1. An uninterrupted `janssen fill` writes ref.h5.
 2. The same fill, with a checkpoint every 0.2 wall seconds, is killed with SIGKILL at random moments
-   (uniform in [0.3, 2] s after each start) --kills times; after each kill the checkpoint
+   (uniform in [min(0.3, 0.1 t_ref), min(2, 0.9 t_ref)] s after each start, t_ref the wall time of
+   step 1, so that the kills land inside the fill on a fast machine too) --kills times; after each kill the checkpoint
    must be a complete state file (it opens and every dataset and attribute reads), then the fill is
    restarted with --resume (or afresh if no checkpoint was written yet). The last run completes.
    Kills that land while a checkpoint is being written are detected by the temporary file
    <out>.checkpoint.tmp.<pid> they leave behind; at least one such kill is required (the kills
    continue, up to 4 x --kills, until one lands inside a write). A kill that lands after the final
-   output's rename (before the checkpoint's removal) ends the loop: the filling is complete. A run
-   that finishes before its kill must already equal ref.h5; the folder is then emptied and the
-   kills start over, so a fast machine cannot end the test before enough kills have landed. --preload (slow_rename.c) holds
+   output's rename (before the checkpoint's removal) ends the loop once enough kills have landed:
+   the filling is complete. A run that finishes before its kill, or is killed after its output
+   before enough kills, must already equal ref.h5; the folder is then emptied and the kills start
+   over, so a fast machine cannot end the test before enough kills have landed. --preload (slow_rename.c) holds
    each complete temporary 50 ms before its rename, so that window is wide enough to hit.
 3. The final state file must equal ref.h5 bit for bit in every dataset and attribute of /state,
    /progress, /parameters and /scene (provenance - wall time, command line - differs by design).
@@ -98,7 +100,7 @@ def main():
                 fail("the final resumed run failed: " + err)
             break
         # A random moment (each run restarts from its checkpoint, so the fill advances between kills).
-        time.sleep(rng.uniform(0.3, 2.0))
+        time.sleep(rng.uniform(min(0.3, 0.1 * t_ref), min(2.0, 0.9 * t_ref)))
         if proc.poll() is not None:
             _, err = proc.communicate()
             if proc.returncode != 0:
@@ -129,7 +131,14 @@ def main():
             # The kill landed after the final output's atomic rename, before the checkpoint was
             # removed (fill writes <out>, then removes <out>.checkpoint): the filling is complete.
             killed_after_output = True
-            break
+            if kills >= a.kills and mid_write > 0:
+                break
+            # Not enough kills yet (a fast fill): it must equal the reference; then start over.
+            if contents(out) != contents(ref):
+                fail("a filling killed after its output differs from the uninterrupted run")
+            for p in glob.glob(os.path.join(a.workdir, "run.h5*")):
+                os.remove(p)
+            killed_after_output = False
 
     if not os.path.exists(out) or (os.path.exists(ckpt) and not killed_after_output):
         fail("the completed run left no %s or a stale checkpoint" % out)
