@@ -139,6 +139,25 @@ inline void System::Impl::particle_forces(std::size_t q, double dt, double* wall
   t_out = t;
 }
 
+template <class S>
+inline void System::Impl::store_particle_force(std::size_t q, double dt) {
+  const std::size_t nw = walls.size();
+  double fx, fy, t;
+  gather_pair_forces_padded(q, fx, fy, t);
+  // a wall_far particle's walls would write the clear records they hold and add nothing
+  if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
+  p.fx[q] = fx;
+  p.fy[q] = fy;
+  p.torque[q] = t;
+}
+
+inline void System::Impl::half_kick(std::size_t q, double half) {
+  const double im = half / p.mass[q];
+  p.vx[q] += p.fx[q] * im;
+  p.vy[q] += p.fy[q] * im;
+  p.omega[q] += p.torque[q] * (half / p.inertia[q]);
+}
+
 // The walls by id added to (fx, fy, t), their records updated.
 template <class S>
 inline void System::Impl::add_wall_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q,

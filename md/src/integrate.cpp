@@ -49,26 +49,16 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
   my_max = 0.0;
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
   const auto move = [&](std::size_t q) {
-    const double im = half / p.mass[q];
-    p.vx[q] += p.fx[q] * im;
-    p.vy[q] += p.fy[q] * im;
-    p.omega[q] += p.torque[q] * (half / p.inertia[q]);
+    half_kick(q, half);
     p.x[q] += p.vx[q] * dt;
     p.y[q] += p.vy[q] * dt;
     p.angle[q] += p.omega[q] * dt;
     const double dx = p.x[q] - x_build[q], dy = p.y[q] - y_build[q];
     my_max = std::max(my_max, dx * dx + dy * dy);
     if constexpr (!S::is_ellipse)
-      if (wide_disk_kernel) {
-        wide_pos[q].v[0] = p.x[q];
-        wide_pos[q].v[1] = p.y[q];
-        wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
-      }
+      if (wide_disk_kernel) set_wide_rows(q);
   };
-  const detail::MoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(), p.omega.data(),
-                             p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(), p.inertia.data(),
-                             x_build.data(), y_build.data(), wide_disk_kernel ? wide_pos.data() : nullptr,
-                             wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
+  const detail::MoveArrays m = move_arrays(dt, half);
   if constexpr (!S::is_ellipse) {
     if (wide_moves) {
       // Consecutive particles move four at a time (kick_drift_avx2, the same operations per
@@ -114,7 +104,6 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
 template <class S>
 void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
   const Integrator integ = options.integrator;
-  const std::size_t nw = walls.size();
   const std::ptrdiff_t na = static_cast<std::ptrdiff_t>(awake.size());
   if (wide_moves && integ == Integrator::velocity_verlet) {
     forces_and_kick_wide<S>(dt, half);
@@ -123,18 +112,10 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t qq = 0; qq < na; ++qq) {
     const std::size_t q = awake[static_cast<std::size_t>(qq)];
-    // particle_forces; the walls of a wall_far particle would write the clear records they hold and add nothing
-    double fx, fy, t;
-    gather_pair_forces_padded(q, fx, fy, t);
-    if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
-    p.fx[q] = fx;
-    p.fy[q] = fy;
-    p.torque[q] = t;
+    store_particle_force<S>(q, dt);
+    const double fx = p.fx[q], fy = p.fy[q], t = p.torque[q];
     if (integ == Integrator::velocity_verlet) {
-      const double im = half / p.mass[q];
-      p.vx[q] += fx * im;
-      p.vy[q] += fy * im;
-      p.omega[q] += t * (half / p.inertia[q]);
+      half_kick(q, half);
     } else {
       const double im = dt / p.mass[q], ii = dt / p.inertia[q];
       if (integ == Integrator::symplectic_euler) {
@@ -157,13 +138,17 @@ void System::Impl::forces_and_kick(double dt, double half, double& my_max) {
       my_max = std::max(my_max, dx * dx + dy * dy);
     }
     if constexpr (!S::is_ellipse)
-      if (wide_disk_kernel) {  // the Euler schemes also move x, y
-        wide_pos[q].v[0] = p.x[q];
-        wide_pos[q].v[1] = p.y[q];
-        wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
-      }
+      if (wide_disk_kernel) set_wide_rows(q);  // the Euler schemes also move x, y
   }
   // implicit barrier: forces and thread_max complete before the next step reads them
+}
+
+detail::MoveArrays System::Impl::move_arrays(double dt, double half) {
+  return {p.x.data(),      p.y.data(),       p.angle.data(),   p.vx.data(),
+          p.vy.data(),     p.omega.data(),   p.fx.data(),      p.fy.data(),
+          p.torque.data(), p.mass.data(),    p.inertia.data(), x_build.data(),
+          y_build.data(),  wide_disk_kernel ? wide_pos.data() : nullptr,
+          wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
 }
 
 void System::Impl::fill_wide_rows() {
@@ -182,22 +167,11 @@ void System::Impl::forces_and_kick_wide(double dt, double half) {
   const detail::SumArrays sums{pair_force.data(), gather_slots.data(), rev_start.data(), rev_pair.data(),
                                    start.data(), p.mass.data(), material.gravity, p.fx.data(), p.fy.data(),
                                    p.torque.data()};
-  const detail::MoveArrays m{p.x.data(), p.y.data(), p.angle.data(), p.vx.data(), p.vy.data(), p.omega.data(),
-                             p.fx.data(), p.fy.data(), p.torque.data(), p.mass.data(), p.inertia.data(),
-                             x_build.data(), y_build.data(), wide_disk_kernel ? wide_pos.data() : nullptr,
-                             wide_disk_kernel ? wide_vel.data() : nullptr, dt, half};
+  const detail::MoveArrays m = move_arrays(dt, half);
   const auto one = [&](std::size_t q) {
-    double fx, fy, t;
-    gather_pair_forces_padded(q, fx, fy, t);
-    if (!wall_far[q]) add_wall_forces<S>(q, dt, &wall_spring[q * nw], &wall_hist[q * nw], fx, fy, t);
-    p.fx[q] = fx;
-    p.fy[q] = fy;
-    p.torque[q] = t;
-    const double im = half / p.mass[q];
-    p.vx[q] += fx * im;
-    p.vy[q] += fy * im;
-    p.omega[q] += t * (half / p.inertia[q]);
-    if (wide_disk_kernel) wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+    store_particle_force<S>(q, dt);
+    half_kick(q, half);
+    if (wide_disk_kernel) set_wide_velocity(q);
   };
   const auto wide = [&](std::uint32_t q0, std::size_t n4) {
     detail::pair_sums_avx2(sums, q0, n4);

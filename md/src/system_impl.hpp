@@ -62,6 +62,7 @@ using EllipseWaltonBraun = Kernel<EllipseShape, NormalLaw::walton_braun>;
 struct alignas(32) Row4 {
   double v[4];
 };
+struct MoveArrays;  // disk_kernel_wide.hpp
 
 // Per-pair result of the force loop: force on i and the torques on i and j.
 struct PairForce {
@@ -136,8 +137,11 @@ struct System::Impl {
   void fill_wide_rows();
   void set_wide_rows(std::size_t q) {
     wide_pos[q] = detail::Row4{{p.x[q], p.y[q], p.a[q], 0.0}};
-    wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}};
+    set_wide_velocity(q);
   }
+  void set_wide_velocity(std::size_t q) { wide_vel[q] = detail::Row4{{p.vx[q], p.vy[q], p.omega[q], 0.0}}; }
+  // The particle arrays (and the wide rows while wide_disk_kernel) for the wide moves.
+  detail::MoveArrays move_arrays(double dt, double half);
 
   // Particles that touch no wall before the next rebuild: every wall at least a + skin away at the
   // build positions (a particle moves at most skin/2 between rebuilds) and their wall records clear
@@ -248,6 +252,12 @@ struct System::Impl {
   template <class S>
   void particle_forces(std::size_t q, double dt, double* wall_spring_q, double* wall_hist_q, double& fx_out,
                        double& fy_out, double& t_out);
+  // forces_and_kick's net force: the padded pair sums, gravity and (unless wall_far) the walls, stored
+  // in p.fx, p.fy, p.torque.
+  template <class S>
+  JANSSEN_MD_ALWAYS_INLINE void store_particle_force(std::size_t q, double dt);
+  // Velocity Verlet's half-kick v += F dt/2m, omega += T dt/2I from the stored force.
+  JANSSEN_MD_ALWAYS_INLINE void half_kick(std::size_t q, double half);
   // The normal laws of kernel S between particles and against walls.
   template <class S>
   const auto& pair_normal() const {
