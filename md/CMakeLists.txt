@@ -9,6 +9,7 @@ add_library(janssen_md
   src/neighbours.cpp
   src/forces.cpp
   src/disk_kernel_wide.cpp
+  src/ellipse_kernel_wide.cpp
   src/activity.cpp
   src/integrate.cpp
   src/crystallinity.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "disk_kernel_wide.hpp"
+#include "ellipse_kernel_wide.hpp"
 #include "force_kernels.hpp"
 
 namespace janssen::md {
@@ -49,6 +50,27 @@ void System::Impl::pair_forces(double dt) {
       for (std::ptrdiff_t b = 0; b < nb; ++b)
         detail::disk_linear_pairs_avx2(d, &active[static_cast<std::size_t>(b * B)],
                                        static_cast<std::size_t>(std::min(B, np - b * B)));
+      return;
+    }
+  }
+  if constexpr (std::is_same_v<S, detail::EllipseLinear>) {
+    if (wide_ellipse_kernel) {
+      // Blocks of kEllipseBlock pairs, each pair writing its own records only (as above).
+      const detail::EllipsePairArrays e{pair_i.data(), pair_j.data(), p.x.data(), p.y.data(), p.a.data(),
+                                        p.vx.data(), p.vy.data(), p.omega.data(), shape_m.data(), lambda.data(),
+                                        spring.data(), pair_force.data(), pair_view.data(), pair_touch.data(),
+                                        laws.linear.stiffness, laws.linear.damping, laws.linear.tangential_stiffness,
+                                        laws.linear.clamp_attractive, laws.pair_tangential.damping,
+                                        laws.pair_tangential.friction,
+                                        laws.pair_tangential.slip == TangentialSlip::reset_to_cap, dt,
+                                        options.ellipse_force == EllipseForce::line_of_centres,
+                                        options.pw_max_iterations, options.pw_tolerance};
+      constexpr std::ptrdiff_t B = static_cast<std::ptrdiff_t>(detail::kEllipseBlock);
+      const std::ptrdiff_t nb = (np + B - 1) / B;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t b = 0; b < nb; ++b)
+        detail::ellipse_linear_pairs_avx2(e, &active[static_cast<std::size_t>(b * B)],
+                                          static_cast<std::size_t>(std::min(B, np - b * B)));
       return;
     }
   }

@@ -106,6 +106,8 @@ void System::Impl::configure() {
   laws = make_contact_laws(material, options);
   wide_disk_kernel = options.wide_kernels && shape == ShapeKind::disk && laws.normal_law == NormalLaw::linear &&
                      detail::cpu_has_avx2();
+  wide_ellipse_kernel = options.wide_kernels && shape == ShapeKind::ellipse &&
+                        laws.normal_law == NormalLaw::linear && detail::cpu_has_avx2();
   wide_moves = options.wide_kernels && detail::cpu_has_avx2();
   // The bounds over the particles present (a = b = 1 while empty; the disk values do not depend on size).
   min_contact_time = detail::contact_time(material, laws, 1.0, 1.0);

@@ -128,6 +128,9 @@ struct System::Impl {
   // configure(): pair_forces runs the AVX2 disk kernel (disk_kernel_wide.hpp): disks, linear law,
   // Options::wide_kernels and a CPU with AVX2.
   bool wide_disk_kernel = false;
+  // configure(): pair_forces runs the AVX2 ellipse kernel (ellipse_kernel_wide.hpp): ellipses, linear
+  // law, Options::wide_kernels and a CPU with AVX2.
+  bool wide_ellipse_kernel = false;
   // configure(): the per-particle sums, half-kicks and drift four particles at a time (MoveArrays,
   // SumArrays): Options::wide_kernels and a CPU with AVX2, any shape and law.
   bool wide_moves = false;
