@@ -143,8 +143,12 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
   // compaction of the valid survivors
   const int bits = _mm256_movemask_pd(survive) & ((1 << valid) - 1);
   const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.idx[bits]));
-  const __m256d col[Survivors::fields] = {rx, ry, d2, l0, gxx, gxy, gyy, det, q, xi, yi, xj, yj, axx, axy, ayy, bxx, bxy, byy};
-  for (int f = 0; f < Survivors::fields; ++f) compress_store(&s.v[f][n], col[f], perm);
+#define JANSSEN_OUT(f) compress_store(&s.v[Survivors::f][n], f, perm)
+  JANSSEN_OUT(rx), JANSSEN_OUT(ry), JANSSEN_OUT(d2), JANSSEN_OUT(l0), JANSSEN_OUT(gxx), JANSSEN_OUT(gxy);
+  JANSSEN_OUT(gyy), JANSSEN_OUT(det), JANSSEN_OUT(q), JANSSEN_OUT(xi), JANSSEN_OUT(yi), JANSSEN_OUT(xj);
+  JANSSEN_OUT(yj), JANSSEN_OUT(axx), JANSSEN_OUT(axy), JANSSEN_OUT(ayy), JANSSEN_OUT(bxx), JANSSEN_OUT(bxy);
+  JANSSEN_OUT(byy);
+#undef JANSSEN_OUT
   std::size_t o = n;
   for (int l = 0; l < 4; ++l) {
     s.k[o] = ak[l];
@@ -302,14 +306,19 @@ __attribute__((target("avx2"))) void ellipse_linear_pairs_avx2(const EllipsePair
                            " > kEllipseBlock");
   Survivors s;
   std::size_t n = 0;
-  for (std::size_t c = 0; c < count; c += 4) {
-    const int valid = static_cast<int>(count - c < 4 ? count - c : 4);
+  std::size_t c = 0;
+  for (; c + 4 <= count; c += 4) reject4(e, active + c, 4, s, n);
+  if (c < count) {
+    const int valid = static_cast<int>(count - c);
     std::uint32_t ak[4];
     for (int l = 0; l < 4; ++l) ak[l] = active[c + static_cast<std::size_t>(l < valid ? l : valid - 1)];
     reject4(e, ak, valid, s, n);
   }
   if (n == 0) return;
-  for (std::size_t t = n; t % 4 != 0; ++t) {  // repeat the last survivor within its four
+  // Repeat the last survivor in the next three entries (the rest of its four), without a branch.
+#pragma GCC unroll 4
+  for (std::size_t t = n; t < n + 3; ++t) {
+#pragma GCC unroll 32
     for (int f = 0; f < Survivors::fields; ++f) s.v[f][t] = s.v[f][n - 1];
     s.k[t] = s.k[n - 1];
   }
