@@ -157,144 +157,188 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
   n = o;
 }
 
-// Pass 2 on the four survivors s[g .. g + 3] (distinct, or repeats within the four).
-JANSSEN_AVX2 void contact4(const EllipsePairArrays& e, const Survivors& s, std::size_t g) {
+// Pass 2 on the U groups of four survivors s[g + 4u .. g + 4u + 3] (distinct, or repeats within a
+// four). Every statement runs for each group in turn (the loops over u unroll), so that the groups'
+// dependency chains (divisions, square roots) overlap in the out-of-order window.
+#define JANSSEN_EACH for (int u = 0; u < U; ++u)
+template <int U>
+JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::size_t g) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
   const __m256d two = _mm256_set1_pd(2.0), minus_two = _mm256_set1_pd(-2.0);
   const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), sign = _mm256_set1_pd(-0.0);
-#define in(f) _mm256_load_pd(&s.v[f][g])
-  const __m256d rx = in(Survivors::rx), ry = in(Survivors::ry), d2 = in(Survivors::d2);
-  const __m256d axx = in(Survivors::axx), axy = in(Survivors::axy), ayy = in(Survivors::ayy);
-  const __m256d bxx = in(Survivors::bxx), bxy = in(Survivors::bxy), byy = in(Survivors::byy);
-  __m256d l = in(Survivors::l0), gxx = in(Survivors::gxx), gxy = in(Survivors::gxy), gyy = in(Survivors::gyy);
-  __m256d det = in(Survivors::det), q = in(Survivors::q);
+#define in(f) _mm256_load_pd(&s.v[Survivors::f][g + 4 * u])
+  __m256d rx[U], ry[U], axx[U], axy[U], ayy[U], bxx[U], bxy[U], byy[U], l[U], gxx[U], gxy[U], gyy[U], det[U], q[U];
+  JANSSEN_EACH {
+    rx[u] = in(rx), ry[u] = in(ry);
+    axx[u] = in(axx), axy[u] = in(axy), ayy[u] = in(ayy), bxx[u] = in(bxx), bxy[u] = in(bxy), byy[u] = in(byy);
+    l[u] = in(l0), gxx[u] = in(gxx), gxy[u] = in(gxy), gyy[u] = in(gyy), det[u] = in(det), q[u] = in(q);
+  }
 
   // perram_wertheim_from: lanes iterate while `act`; each lane's outputs are those of its last iteration.
   const __m256d tol = _mm256_set1_pd(e.tolerance);
-  __m256d lo = zero, hi = one, act = ones;
-  __m256d out_l = half, out_next = half, out_F = zero, out_ux = zero, out_uy = zero;
+  __m256d lo[U], hi[U], act[U], out_l[U], out_next[U], out_F[U], out_ux[U], out_uy[U];
+  JANSSEN_EACH {
+    lo[u] = zero, hi[u] = one, act[u] = ones;
+    out_l[u] = half, out_next[u] = half, out_F[u] = zero, out_ux[u] = zero, out_uy[u] = zero;
+  }
   for (int it = 1; it <= e.max_iterations; ++it) {
-    const __m256d m = _mm256_sub_pd(one, l);
-    const __m256d idet = _mm256_div_pd(one, det);
-    const __m256d ux = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gyy, rx), _mm256_mul_pd(gxy, ry)), idet);
-    const __m256d uy = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gxx, ry), _mm256_mul_pd(gxy, rx)), idet);
-    const __m256d aux = _mm256_add_pd(_mm256_mul_pd(axx, ux), _mm256_mul_pd(axy, uy));
-    const __m256d auy = _mm256_add_pd(_mm256_mul_pd(axy, ux), _mm256_mul_pd(ayy, uy));
-    const __m256d bux = _mm256_add_pd(_mm256_mul_pd(bxx, ux), _mm256_mul_pd(bxy, uy));
-    const __m256d buy = _mm256_add_pd(_mm256_mul_pd(bxy, ux), _mm256_mul_pd(byy, uy));
-    const __m256d uau = _mm256_add_pd(_mm256_mul_pd(ux, aux), _mm256_mul_pd(uy, auy));
-    const __m256d ubu = _mm256_add_pd(_mm256_mul_pd(ux, bux), _mm256_mul_pd(uy, buy));
-    const __m256d mm = _mm256_mul_pd(m, m), ll = _mm256_mul_pd(l, l);
-    const __m256d gd = _mm256_sub_pd(_mm256_mul_pd(mm, uau), _mm256_mul_pd(ll, ubu));  // f'(l)
-    const __m256d dx = _mm256_sub_pd(bux, aux), dy = _mm256_sub_pd(buy, auy);
-    const __m256d upx = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gyy, dx), _mm256_mul_pd(gxy, dy))), idet);
-    const __m256d upy = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gxx, dy), _mm256_mul_pd(gxy, dx))), idet);
-    const __m256d wx = _mm256_sub_pd(_mm256_mul_pd(mm, aux), _mm256_mul_pd(ll, bux));
-    const __m256d wy = _mm256_sub_pd(_mm256_mul_pd(mm, auy), _mm256_mul_pd(ll, buy));
-    const __m256d gp = _mm256_add_pd(
-        _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(minus_two, m), uau), _mm256_mul_pd(_mm256_mul_pd(two, l), ubu)),
-        _mm256_mul_pd(two, _mm256_add_pd(_mm256_mul_pd(upx, wx), _mm256_mul_pd(upy, wy))));  // f''(l)
-    const __m256d F = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(l, m), q), idet);
-    out_l = _mm256_blendv_pd(out_l, l, act);
-    out_next = _mm256_blendv_pd(out_next, l, act);
-    out_F = _mm256_blendv_pd(out_F, F, act);
-    out_ux = _mm256_blendv_pd(out_ux, ux, act);
-    out_uy = _mm256_blendv_pd(out_uy, uy, act);
+    __m256d m[U], idet[U], ux[U], uy[U], aux[U], auy[U], bux[U], buy[U], uau[U], ubu[U], mm[U], ll[U], gd[U];
+    __m256d upx[U], upy[U], gp[U], gp_neg[U], conv[U], delta[U], ld[U], inside[U];
+    JANSSEN_EACH m[u] = _mm256_sub_pd(one, l[u]);
+    JANSSEN_EACH idet[u] = _mm256_div_pd(one, det[u]);
+    JANSSEN_EACH ux[u] = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gyy[u], rx[u]), _mm256_mul_pd(gxy[u], ry[u])), idet[u]);
+    JANSSEN_EACH uy[u] = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gxx[u], ry[u]), _mm256_mul_pd(gxy[u], rx[u])), idet[u]);
+    JANSSEN_EACH aux[u] = _mm256_add_pd(_mm256_mul_pd(axx[u], ux[u]), _mm256_mul_pd(axy[u], uy[u]));
+    JANSSEN_EACH auy[u] = _mm256_add_pd(_mm256_mul_pd(axy[u], ux[u]), _mm256_mul_pd(ayy[u], uy[u]));
+    JANSSEN_EACH bux[u] = _mm256_add_pd(_mm256_mul_pd(bxx[u], ux[u]), _mm256_mul_pd(bxy[u], uy[u]));
+    JANSSEN_EACH buy[u] = _mm256_add_pd(_mm256_mul_pd(bxy[u], ux[u]), _mm256_mul_pd(byy[u], uy[u]));
+    JANSSEN_EACH uau[u] = _mm256_add_pd(_mm256_mul_pd(ux[u], aux[u]), _mm256_mul_pd(uy[u], auy[u]));
+    JANSSEN_EACH ubu[u] = _mm256_add_pd(_mm256_mul_pd(ux[u], bux[u]), _mm256_mul_pd(uy[u], buy[u]));
+    JANSSEN_EACH mm[u] = _mm256_mul_pd(m[u], m[u]);
+    JANSSEN_EACH ll[u] = _mm256_mul_pd(l[u], l[u]);
+    JANSSEN_EACH gd[u] = _mm256_sub_pd(_mm256_mul_pd(mm[u], uau[u]), _mm256_mul_pd(ll[u], ubu[u]));  // f'(l)
+    // f''(l) = -2 m uAu - 2 l uBu + 2 u'.w, u' = -G^-1 (B - A) u, w = m^2 A u - l^2 B u
+    JANSSEN_EACH {
+      const __m256d dx = _mm256_sub_pd(bux[u], aux[u]), dy = _mm256_sub_pd(buy[u], auy[u]);
+      upx[u] = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gyy[u], dx), _mm256_mul_pd(gxy[u], dy))), idet[u]);
+      upy[u] = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gxx[u], dy), _mm256_mul_pd(gxy[u], dx))), idet[u]);
+    }
+    JANSSEN_EACH {
+      const __m256d wx = _mm256_sub_pd(_mm256_mul_pd(mm[u], aux[u]), _mm256_mul_pd(ll[u], bux[u]));
+      const __m256d wy = _mm256_sub_pd(_mm256_mul_pd(mm[u], auy[u]), _mm256_mul_pd(ll[u], buy[u]));
+      gp[u] = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(minus_two, m[u]), uau[u]),
+                                          _mm256_mul_pd(_mm256_mul_pd(two, l[u]), ubu[u])),
+                            _mm256_mul_pd(two, _mm256_add_pd(_mm256_mul_pd(upx[u], wx), _mm256_mul_pd(upy[u], wy))));
+    }
+    JANSSEN_EACH {
+      const __m256d F = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(l[u], m[u]), q[u]), idet[u]);  // r^T u = q / det
+      out_l[u] = _mm256_blendv_pd(out_l[u], l[u], act[u]);
+      out_next[u] = _mm256_blendv_pd(out_next[u], l[u], act[u]);
+      out_F[u] = _mm256_blendv_pd(out_F[u], F, act[u]);
+      out_ux[u] = _mm256_blendv_pd(out_ux[u], ux[u], act[u]);
+      out_uy[u] = _mm256_blendv_pd(out_uy[u], uy[u], act[u]);
+    }
     // converged: gp < 0 and |f'| < tolerance (-gp); finished on the quadratic model when l + delta is in (0, 1)
-    const __m256d gp_neg = _mm256_cmp_pd(gp, zero, _CMP_LT_OQ);
-    const __m256d conv =
-        _mm256_and_pd(act, _mm256_and_pd(gp_neg, _mm256_cmp_pd(abs(gd), _mm256_mul_pd(tol, neg(gp)), _CMP_LT_OQ)));
-    const __m256d delta = _mm256_div_pd(neg(gd), gp);
-    const __m256d ld = _mm256_add_pd(l, delta);
-    const __m256d inside =
-        _mm256_and_pd(conv, _mm256_and_pd(_mm256_cmp_pd(ld, zero, _CMP_GT_OQ), _mm256_cmp_pd(ld, one, _CMP_LT_OQ)));
-    out_l = _mm256_blendv_pd(out_l, ld, inside);
-    out_F = _mm256_blendv_pd(out_F, _mm256_add_pd(out_F, _mm256_mul_pd(_mm256_mul_pd(half, gd), delta)), inside);
-    out_ux = _mm256_blendv_pd(out_ux, _mm256_add_pd(out_ux, _mm256_mul_pd(delta, upx)), inside);
-    out_uy = _mm256_blendv_pd(out_uy, _mm256_add_pd(out_uy, _mm256_mul_pd(delta, upy)), inside);
-    out_next = _mm256_blendv_pd(out_next, out_l, conv);
-    act = _mm256_andnot_pd(conv, act);
+    JANSSEN_EACH gp_neg[u] = _mm256_cmp_pd(gp[u], zero, _CMP_LT_OQ);
+    JANSSEN_EACH conv[u] = _mm256_and_pd(
+        act[u], _mm256_and_pd(gp_neg[u], _mm256_cmp_pd(abs(gd[u]), _mm256_mul_pd(tol, neg(gp[u])), _CMP_LT_OQ)));
+    JANSSEN_EACH delta[u] = _mm256_div_pd(neg(gd[u]), gp[u]);
+    JANSSEN_EACH ld[u] = _mm256_add_pd(l[u], delta[u]);
+    JANSSEN_EACH inside[u] = _mm256_and_pd(
+        conv[u], _mm256_and_pd(_mm256_cmp_pd(ld[u], zero, _CMP_GT_OQ), _mm256_cmp_pd(ld[u], one, _CMP_LT_OQ)));
+    JANSSEN_EACH {
+      out_l[u] = _mm256_blendv_pd(out_l[u], ld[u], inside[u]);
+      out_F[u] = _mm256_blendv_pd(out_F[u], _mm256_add_pd(out_F[u], _mm256_mul_pd(_mm256_mul_pd(half, gd[u]), delta[u])),
+                                  inside[u]);
+      out_ux[u] = _mm256_blendv_pd(out_ux[u], _mm256_add_pd(out_ux[u], _mm256_mul_pd(delta[u], upx[u])), inside[u]);
+      out_uy[u] = _mm256_blendv_pd(out_uy[u], _mm256_add_pd(out_uy[u], _mm256_mul_pd(delta[u], upy[u])), inside[u]);
+      out_next[u] = _mm256_blendv_pd(out_next[u], out_l[u], conv[u]);
+      act[u] = _mm256_andnot_pd(conv[u], act[u]);
+    }
     // not converged: shrink the bracket; stop when it is below tolerance
-    const __m256d rising = _mm256_cmp_pd(gd, zero, _CMP_GT_OQ);
-    lo = _mm256_blendv_pd(lo, l, _mm256_and_pd(act, rising));
-    hi = _mm256_blendv_pd(hi, l, _mm256_andnot_pd(rising, act));
-    act = _mm256_andnot_pd(_mm256_cmp_pd(_mm256_sub_pd(hi, lo), tol, _CMP_LT_OQ), act);
-    if (_mm256_movemask_pd(act) == 0) break;
+    int any = 0;
+    JANSSEN_EACH {
+      const __m256d rising = _mm256_cmp_pd(gd[u], zero, _CMP_GT_OQ);
+      lo[u] = _mm256_blendv_pd(lo[u], l[u], _mm256_and_pd(act[u], rising));
+      hi[u] = _mm256_blendv_pd(hi[u], l[u], _mm256_andnot_pd(rising, act[u]));
+      act[u] = _mm256_andnot_pd(_mm256_cmp_pd(_mm256_sub_pd(hi[u], lo[u]), tol, _CMP_LT_OQ), act[u]);
+      any |= _mm256_movemask_pd(act[u]);
+    }
+    if (any == 0) break;
     // Newton step, or the bracket's midpoint when f'' >= 0 or the step leaves the bracket
-    const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo, hi));
-    __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(l, _mm256_div_pd(gd, gp)), gp_neg);
-    const __m256d ok = _mm256_and_pd(_mm256_cmp_pd(next, lo, _CMP_GT_OQ), _mm256_cmp_pd(next, hi, _CMP_LT_OQ));
-    next = _mm256_blendv_pd(mid, next, ok);
-    l = _mm256_blendv_pd(l, next, act);
-    pw_matrix4(rx, ry, axx, axy, ayy, bxx, bxy, byy, l, gxx, gxy, gyy, det, q);
+    JANSSEN_EACH {
+      const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo[u], hi[u]));
+      __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(l[u], _mm256_div_pd(gd[u], gp[u])), gp_neg[u]);
+      const __m256d ok = _mm256_and_pd(_mm256_cmp_pd(next, lo[u], _CMP_GT_OQ), _mm256_cmp_pd(next, hi[u], _CMP_LT_OQ));
+      next = _mm256_blendv_pd(mid, next, ok);
+      l[u] = _mm256_blendv_pd(l[u], next, act[u]);
+      pw_matrix4(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u], q[u]);
+    }
   }
 
   // ellipse_ellipse_contact_past_rejection: the finish, touching when F < 1
-  const std::uint32_t* ak = &s.k[g];
-  alignas(32) double lam[4];
-  _mm256_store_pd(lam, out_next);
-  for (int k = 0; k < 4; ++k) e.lambda[ak[k]] = lam[k];
-  const __m256d touch = _mm256_cmp_pd(out_F, one, _CMP_LT_OQ);
-  const int touching = _mm256_movemask_pd(touch);
-  const __m256d xi = in(Survivors::xi), yi = in(Survivors::yi), xj = in(Survivors::xj), yj = in(Survivors::yj);
-  const __m256d d = _mm256_sqrt_pd(d2), sF = _mm256_sqrt_pd(out_F);
-  const __m256d su = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(out_ux, out_ux), _mm256_mul_pd(out_uy, out_uy)));
-  const __m256d inv = _mm256_div_pd(one, _mm256_mul_pd(sF, su));
-  const __m256d overlap = _mm256_mul_pd(d, _mm256_sub_pd(_mm256_mul_pd(su, inv), one));
-  const __m256d mo = _mm256_sub_pd(one, out_l);
-  const __m256d px = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(axx, out_ux), _mm256_mul_pd(axy, out_uy)));
-  const __m256d py = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(axy, out_ux), _mm256_mul_pd(ayy, out_uy)));
-  __m256d nx, ny, cx, cy;
+  JANSSEN_EACH {
+    alignas(32) double lam[4];
+    _mm256_store_pd(lam, out_next[u]);
+    for (int k = 0; k < 4; ++k) e.lambda[s.k[g + 4 * u + k]] = lam[k];
+  }
+  __m256d touch[U], d[U], sF[U], su[U], inv[U], overlap[U], px[U], py[U], nx[U], ny[U], cx[U], cy[U], xi[U], yi[U];
+  int touching[U];
+  JANSSEN_EACH touch[u] = _mm256_cmp_pd(out_F[u], one, _CMP_LT_OQ);
+  JANSSEN_EACH touching[u] = _mm256_movemask_pd(touch[u]);
+  JANSSEN_EACH d[u] = _mm256_sqrt_pd(in(d2));
+  JANSSEN_EACH sF[u] = _mm256_sqrt_pd(out_F[u]);
+  JANSSEN_EACH su[u] = _mm256_sqrt_pd(
+      _mm256_add_pd(_mm256_mul_pd(out_ux[u], out_ux[u]), _mm256_mul_pd(out_uy[u], out_uy[u])));
+  JANSSEN_EACH inv[u] = _mm256_div_pd(one, _mm256_mul_pd(sF[u], su[u]));
+  JANSSEN_EACH overlap[u] = _mm256_mul_pd(d[u], _mm256_sub_pd(_mm256_mul_pd(su[u], inv[u]), one));
+  JANSSEN_EACH {
+    const __m256d mo = _mm256_sub_pd(one, out_l[u]);
+    px[u] = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(axx[u], out_ux[u]), _mm256_mul_pd(axy[u], out_uy[u])));
+    py[u] = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(axy[u], out_ux[u]), _mm256_mul_pd(ayy[u], out_uy[u])));
+  }
+  JANSSEN_EACH xi[u] = in(xi), yi[u] = in(yi);
   if (e.line_of_centres) {
-    const __m256d id = _mm256_div_pd(one, d);
-    nx = _mm256_mul_pd(rx, id);
-    ny = _mm256_mul_pd(ry, id);
-    const __m256d sp = _mm256_add_pd(_mm256_mul_pd(px, nx), _mm256_mul_pd(py, ny));
-    cx = _mm256_add_pd(xi, _mm256_mul_pd(sp, nx));
-    cy = _mm256_add_pd(yi, _mm256_mul_pd(sp, ny));
+    JANSSEN_EACH {
+      const __m256d id = _mm256_div_pd(one, d[u]);
+      nx[u] = _mm256_mul_pd(rx[u], id);
+      ny[u] = _mm256_mul_pd(ry[u], id);
+      const __m256d sp = _mm256_add_pd(_mm256_mul_pd(px[u], nx[u]), _mm256_mul_pd(py[u], ny[u]));
+      cx[u] = _mm256_add_pd(xi[u], _mm256_mul_pd(sp, nx[u]));
+      cy[u] = _mm256_add_pd(yi[u], _mm256_mul_pd(sp, ny[u]));
+    }
   } else {
-    const __m256d un = _mm256_mul_pd(sF, inv);
-    nx = _mm256_mul_pd(out_ux, un);
-    ny = _mm256_mul_pd(out_uy, un);
-    cx = _mm256_add_pd(xi, px);
-    cy = _mm256_add_pd(yi, py);
+    JANSSEN_EACH {
+      const __m256d un = _mm256_mul_pd(sF[u], inv[u]);
+      nx[u] = _mm256_mul_pd(out_ux[u], un);
+      ny[u] = _mm256_mul_pd(out_uy[u], un);
+      cx[u] = _mm256_add_pd(xi[u], px[u]);
+      cy[u] = _mm256_add_pd(yi[u], py[u]);
+    }
   }
 
   // pair_force_from<EllipseLinear>
-  std::uint32_t i[4], j[4];
-  for (int k = 0; k < 4; ++k) {
-    i[k] = e.pair_i[ak[k]];
-    j[k] = e.pair_j[ak[k]];
+  const __m256d k = _mm256_set1_pd(e.k), nu = _mm256_set1_pd(e.nu), dt = _mm256_set1_pd(e.dt);
+  const __m256d gamma = _mm256_set1_pd(e.gamma), kt = _mm256_set1_pd(e.kt), mu = _mm256_set1_pd(e.mu);
+  JANSSEN_EACH {
+    const std::uint32_t* ak = &s.k[g + 4 * u];
+    std::uint32_t i[4], j[4];
+    for (int c = 0; c < 4; ++c) {
+      i[c] = e.pair_i[ak[c]];
+      j[c] = e.pair_j[ak[c]];
+    }
+    const __m256d rix = _mm256_sub_pd(cx[u], xi[u]), riy = _mm256_sub_pd(cy[u], yi[u]);
+    const __m256d rjx = _mm256_sub_pd(cx[u], in(xj)), rjy = _mm256_sub_pd(cy[u], in(yj));
+    const __m256d vxi = load4(e.vx, i), vyi = load4(e.vy, i), omi = load4(e.omega, i);
+    const __m256d vxj = load4(e.vx, j), vyj = load4(e.vy, j), omj = load4(e.omega, j);
+    const __m256d dvx =
+        _mm256_sub_pd(_mm256_sub_pd(vxi, _mm256_mul_pd(omi, riy)), _mm256_sub_pd(vxj, _mm256_mul_pd(omj, rjy)));
+    const __m256d dvy =
+        _mm256_sub_pd(_mm256_add_pd(vyi, _mm256_mul_pd(omi, rix)), _mm256_add_pd(vyj, _mm256_mul_pd(omj, rjx)));
+    const __m256d vn = _mm256_add_pd(_mm256_mul_pd(dvx, nx[u]), _mm256_mul_pd(dvy, ny[u]));
+    const __m256d vt = _mm256_add_pd(_mm256_mul_pd(neg(dvx), ny[u]), _mm256_mul_pd(dvy, nx[u]));
+    // LinearNormalLaw::force
+    __m256d fn = _mm256_add_pd(_mm256_mul_pd(k, overlap[u]), _mm256_mul_pd(nu, vn));
+    if (e.clamp) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
+    // TangentialLaw::force
+    __m256d xi_s = _mm256_add_pd(load4(e.spring, ak), _mm256_mul_pd(vt, dt));
+    const __m256d trial = _mm256_sub_pd(_mm256_mul_pd(neg(kt), xi_s), _mm256_mul_pd(gamma, vt));
+    const __m256d cap = _mm256_mul_pd(mu, abs(fn));
+    const __m256d within = _mm256_cmp_pd(abs(trial), cap, _CMP_LE_OQ);
+    const __m256d capped = _mm256_or_pd(abs(cap), _mm256_and_pd(sign, trial));  // copysign(cap, trial)
+    const __m256d ft = _mm256_blendv_pd(capped, trial, within);
+    if (e.reset && e.kt > 0.0 && _mm256_movemask_pd(within) != 0xf)
+      xi_s = _mm256_blendv_pd(_mm256_div_pd(neg(_mm256_add_pd(ft, _mm256_mul_pd(gamma, vt))), kt), xi_s, within);
+    const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(neg(fn), nx[u]), _mm256_mul_pd(ft, ny[u]));
+    const __m256d fy = _mm256_add_pd(_mm256_mul_pd(neg(fn), ny[u]), _mm256_mul_pd(ft, nx[u]));
+    const __m256d ti = _mm256_sub_pd(_mm256_mul_pd(rix, fy), _mm256_mul_pd(riy, fx));
+    const __m256d tj = neg(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)));
+    wide::store_records(wide::PairRecords{e.spring, e.force, e.view, e.touch}, ak, false, touching[u], touch[u], xi_s,
+                        fx, fy, ti, tj, nx[u], ny[u], cx[u], cy[u], overlap[u], fn, ft);
   }
-  const __m256d rix = _mm256_sub_pd(cx, xi), riy = _mm256_sub_pd(cy, yi);
-  const __m256d rjx = _mm256_sub_pd(cx, xj), rjy = _mm256_sub_pd(cy, yj);
-  const __m256d vxi = load4(e.vx, i), vyi = load4(e.vy, i), omi = load4(e.omega, i);
-  const __m256d vxj = load4(e.vx, j), vyj = load4(e.vy, j), omj = load4(e.omega, j);
-  const __m256d dvx = _mm256_sub_pd(_mm256_sub_pd(vxi, _mm256_mul_pd(omi, riy)), _mm256_sub_pd(vxj, _mm256_mul_pd(omj, rjy)));
-  const __m256d dvy = _mm256_sub_pd(_mm256_add_pd(vyi, _mm256_mul_pd(omi, rix)), _mm256_add_pd(vyj, _mm256_mul_pd(omj, rjx)));
-  const __m256d vn = _mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny));
-  const __m256d vt = _mm256_add_pd(_mm256_mul_pd(neg(dvx), ny), _mm256_mul_pd(dvy, nx));
-  // LinearNormalLaw::force
-  __m256d fn = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(e.k), overlap), _mm256_mul_pd(_mm256_set1_pd(e.nu), vn));
-  if (e.clamp) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
-  // TangentialLaw::force
-  const __m256d gamma = _mm256_set1_pd(e.gamma), kt = _mm256_set1_pd(e.kt);
-  __m256d xi_s = _mm256_add_pd(load4(e.spring, ak), _mm256_mul_pd(vt, _mm256_set1_pd(e.dt)));
-  const __m256d trial = _mm256_sub_pd(_mm256_mul_pd(neg(kt), xi_s), _mm256_mul_pd(gamma, vt));
-  const __m256d cap = _mm256_mul_pd(_mm256_set1_pd(e.mu), abs(fn));
-  const __m256d within = _mm256_cmp_pd(abs(trial), cap, _CMP_LE_OQ);
-  const __m256d capped = _mm256_or_pd(abs(cap), _mm256_and_pd(sign, trial));  // copysign(cap, trial)
-  const __m256d ft = _mm256_blendv_pd(capped, trial, within);
-  if (e.reset && e.kt > 0.0 && _mm256_movemask_pd(within) != 0xf)
-    xi_s = _mm256_blendv_pd(_mm256_div_pd(neg(_mm256_add_pd(ft, _mm256_mul_pd(gamma, vt))), kt), xi_s, within);
-  const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(neg(fn), nx), _mm256_mul_pd(ft, ny));
-  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(neg(fn), ny), _mm256_mul_pd(ft, nx));
-  const __m256d ti = _mm256_sub_pd(_mm256_mul_pd(rix, fy), _mm256_mul_pd(riy, fx));
-  const __m256d tj = neg(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)));
-  wide::store_records(wide::PairRecords{e.spring, e.force, e.view, e.touch}, ak, false, touching, touch, xi_s, fx,
-                      fy, ti, tj, nx, ny, cx, cy, overlap, fn, ft);
 #undef in
 }
+#undef JANSSEN_EACH
 
 #undef JANSSEN_AVX2
 }  // namespace
@@ -322,7 +366,10 @@ __attribute__((target("avx2"))) void ellipse_linear_pairs_avx2(const EllipsePair
     for (int f = 0; f < Survivors::fields; ++f) s.v[f][t] = s.v[f][n - 1];
     s.k[t] = s.k[n - 1];
   }
-  for (std::size_t g = 0; g < n; g += 4) contact4(e, s, g);
+  const std::size_t n4 = (n + 3) / 4 * 4;
+  std::size_t g = 0;
+  for (; g + 8 <= n4; g += 8) contact<2>(e, s, g);
+  if (g < n4) contact<1>(e, s, g);
 }
 
 #else
