@@ -290,6 +290,11 @@ __attribute__((target("avx2"))) void pair_sums_avx2(const SumArrays& s, std::siz
   }
 }
 
+// flatten: sin_cos_batch is inlined here and vectorised for AVX2 (without "fma": the same operations).
+__attribute__((target("avx2"), flatten)) void sin_cos_batch8_avx2(const double* x, double* sin_x, double* cos_x) {
+  sin_cos_batch<8>(x, sin_x, cos_x);
+}
+
 __attribute__((target("avx2"))) void kick_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4) {
   const __m256d half = _mm256_set1_pd(m.half);
   for (std::size_t c = 0; c < n4; ++c) {
@@ -309,6 +314,9 @@ __attribute__((target("avx2"))) void kick_avx2(const MoveArrays& m, std::size_t 
 bool cpu_has_avx2() { return false; }
 void pair_sums_avx2(const SumArrays&, std::size_t, std::size_t) {
   throw std::logic_error("janssen::md: pair_sums_avx2 called on a build without the AVX2 kernel");
+}
+void sin_cos_batch8_avx2(const double*, double*, double*) {
+  throw std::logic_error("janssen::md: sin_cos_batch8_avx2 called on a build without the AVX2 kernel");
 }
 void kick_avx2(const MoveArrays&, std::size_t, std::size_t) {
   throw std::logic_error("janssen::md: kick_avx2 called on a build without the AVX2 kernel");

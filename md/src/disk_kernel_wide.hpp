@@ -56,6 +56,9 @@ struct SumArrays {
 };
 void pair_sums_avx2(const SumArrays& s, std::size_t q0, std::size_t n4);
 
+// detail::sin_cos_batch<8> (contact_geometry.hpp) compiled for AVX2: the same bits, four lanes a vector.
+void sin_cos_batch8_avx2(const double* x, double* sin_x, double* cos_x);
+
 // Velocity Verlet's second half v += F dt/2m on particles q0 .. q0 + 4 n4 - 1 (MoveArrays'
 // fx, fy, torque, mass, inertia, vx, vy, omega, vel and half).
 void kick_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4);

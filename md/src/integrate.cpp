@@ -96,7 +96,9 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
         if (!consecutive) move(q);
         two_angle[l] = 2.0 * p.angle[q];
       }
-      detail::sin_cos_batch<B>(two_angle, s2, c2);
+      static_assert(B == 8, "sin_cos_batch8_avx2 takes eight");
+      if (wide_moves) detail::sin_cos_batch8_avx2(two_angle, s2, c2);
+      else detail::sin_cos_batch<B>(two_angle, s2, c2);
       for (std::ptrdiff_t l = 0; l < count; ++l) {
         const std::size_t q = awake[static_cast<std::size_t>(first + l)];
         shape_m[q] = shape_matrix_from(p.a[q], p.b[q], s2[l], c2[l]);
