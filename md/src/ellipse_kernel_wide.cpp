@@ -39,8 +39,11 @@ JANSSEN_AVX2 void shape_columns(const ShapeMatrix* s, const std::uint32_t* q, __
 }
 
 // Per 4-bit lane mask, the 32-bit permutation that moves the selected 64-bit lanes to the front in order.
+// idx32: the same for four 32-bit lanes; count: the number of lanes selected.
 struct CompressTable {
   alignas(32) std::int32_t idx[16][8];
+  alignas(32) std::int32_t idx32[16][8];
+  int count[16];
 };
 constexpr CompressTable make_compress_table() {
   CompressTable t{};
@@ -50,8 +53,10 @@ constexpr CompressTable make_compress_table() {
       if ((m >> l) & 1) {
         t.idx[m][2 * o] = 2 * l;
         t.idx[m][2 * o + 1] = 2 * l + 1;
+        t.idx32[m][o] = l;
         ++o;
       }
+    t.count[m] = o;
   }
   return t;
 }
@@ -149,12 +154,10 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
   JANSSEN_OUT(yj), JANSSEN_OUT(axx), JANSSEN_OUT(axy), JANSSEN_OUT(ayy), JANSSEN_OUT(bxx), JANSSEN_OUT(bxy);
   JANSSEN_OUT(byy);
 #undef JANSSEN_OUT
-  std::size_t o = n;
-  for (int l = 0; l < 4; ++l) {
-    s.k[o] = ak[l];
-    o += static_cast<std::size_t>((bits >> l) & 1);
-  }
-  n = o;
+  const __m256i k32 = _mm256_permutevar8x32_epi32(
+      _mm256_castsi128_si256(kv), _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.idx32[bits])));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&s.k[n]), _mm256_castsi256_si128(k32));
+  n += static_cast<std::size_t>(kCompress.count[bits]);
 }
 
 // Pass 2 on the U groups of four survivors s[g + 4u .. g + 4u + 3] (distinct, or repeats within a
