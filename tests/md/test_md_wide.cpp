@@ -1,9 +1,10 @@
-// The AVX2 disk kernels (Options::wide_kernels, docs/md.md "Disk kernel") against the scalar ones:
-// the same bits in every record, on busy beds that rebuild, slip, touch walls and sleep, with each
-// integrator.
+// The AVX2 kernels (Options::wide_kernels, docs/md.md "Disk kernel" and "Ellipse kernel") against the
+// scalar ones: the same bits in every record, on busy beds that rebuild, slip, touch walls and sleep,
+// with each integrator, and on jumbles of ellipses whose Perram-Wertheim maximiser iterates.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -106,6 +107,55 @@ void check_busy(const Run& r, double mu) {
   CHECK(r.rebuilds > 5);
 }
 
+bool identical(const std::vector<Contact>& a, const std::vector<Contact>& b) {
+  Run x, y;
+  x.contacts = a;
+  y.contacts = b;
+  return identical(x, y);
+}
+
+// 40 ellipses of random sizes (b 3 to 8 mm), aspects (1 to 5) and angles, at random overlapping places
+// in a 6 cm box: every pair starts cold (lambda 0.5), deep overlaps between very different shapes make
+// the maximiser take several Newton steps and bisect, and a small pw_max_iterations stops lanes at the
+// cap. Steps the scalar and the wide system side by side; true when positions, velocities, forces and
+// every contact field (lambda included) agree bit for bit after each of the first 8 steps and after 300
+// more. contacts: the scalar system's contacts after the first step.
+bool jumble_same_bits(const Options& options, std::vector<Contact>* contacts = nullptr) {
+  const auto make = [&](bool wide) {
+    Options o = options;
+    o.wide_kernels = wide;
+    o.min_awake_per_thread = 0;
+    System sys(ShapeKind::ellipse, Material{}, o, silo_walls(0.03));
+    md_test::Uniform u(7u, 0x4D440003u);
+    for (int k = 0; k < 40; ++k) {
+      ParticleSpec s;
+      s.b = u.in(0.003, 0.008);
+      s.a = s.b * u.in(1.0, 5.0);
+      s.x = u.in(-0.025, 0.025);
+      s.y = u.in(0.006, 0.06);
+      s.angle = u.in(0.0, 2.0 * M_PI);
+      s.vx = u.in(-0.3, 0.3);
+      s.vy = u.in(-0.3, 0.3);
+      s.omega = u.in(-5.0, 5.0);
+      sys.add_particle(s);
+    }
+    return sys;
+  };
+  System scalar = make(false), wide = make(true);
+  bool same = true;
+  for (int s = 0; s < 8; ++s) {
+    scalar.step(1);
+    wide.step(1);
+    const std::vector<Contact> c = scalar.contacts();
+    if (s == 0 && contacts) *contacts = c;
+    same = same && md_test::identical(scalar.particles(), wide.particles()) && identical(c, wide.contacts());
+  }
+  scalar.step(300);
+  wide.step(300);
+  return same && md_test::identical(scalar.particles(), wide.particles()) &&
+         identical(scalar.contacts(), wide.contacts());
+}
+
 }  // namespace
 
 TEST_CASE("md wide kernels: the AVX2 disk kernels give the scalar kernels' bits", "[md]") {
@@ -177,4 +227,64 @@ TEST_CASE("md wide kernels: the same bits with a clamped normal force, no slip r
   CHECK(identical(scalar, run_disks(true, 1, 0.002, false, m, o)));
   o.tangential_slip = TangentialSlip::reset_to_cap;
   CHECK(identical(run_disks(false, 1, 0.002, false, m, o), run_disks(true, 1, 0.002, false, m, o)));
+}
+
+TEST_CASE("md wide kernels: the AVX2 ellipse kernel gives the scalar bits on cold, deep, iterating contacts", "[md]") {
+  if (!wide_kernels_supported()) WARN("this CPU has no AVX2: both runs use the scalar kernels");
+  // The jumble needs the maximiser's iterations: stopping it after one evaluation changes the contacts.
+  Options one, many;
+  one.pw_max_iterations = 1;
+  many.pw_tolerance = 1e-13;
+  std::vector<Contact> after_one, after_many;
+  CHECK(jumble_same_bits(one, &after_one));
+  CHECK(jumble_same_bits(many, &after_many));
+  REQUIRE(after_one.size() > 40);
+  std::size_t pairs = 0, differ = 0;  // pair contacts of `one` whose lambda is another or that `many` lacks
+  for (const Contact& c : after_one) {
+    if (c.kind != ContactKind::particle_particle) continue;
+    ++pairs;
+    const auto same_pair = [&](const Contact& d) { return d.kind == c.kind && d.i == c.i && d.j == c.j; };
+    const auto it = std::find_if(after_many.begin(), after_many.end(), same_pair);
+    differ += it == after_many.end() || it->lambda != c.lambda;
+  }
+  INFO("pair contacts " << pairs << ", changed by further iterations " << differ);
+  CHECK(differ > pairs / 2);
+  const struct {
+    int max_iterations;
+    double tolerance;
+    EllipseForce force;
+  } cases[] = {{60, 1e-6, EllipseForce::contact_normal},   {3, 1e-13, EllipseForce::contact_normal},
+               {60, 1e-6, EllipseForce::line_of_centres},  {2, 1e-9, EllipseForce::line_of_centres},
+               {60, 0.3, EllipseForce::contact_normal}};  // 0.3: lanes stop on the bracket width
+  for (const auto& c : cases) {
+    INFO("pw_max_iterations " << c.max_iterations << ", pw_tolerance " << c.tolerance << ", force "
+                              << static_cast<int>(c.force));
+    Options o;
+    o.pw_max_iterations = c.max_iterations;
+    o.pw_tolerance = c.tolerance;
+    o.ellipse_force = c.force;
+    CHECK(jumble_same_bits(o));
+  }
+  Options o;  // the force laws' options
+  o.clamp_attractive_normal_force = true;
+  o.tangential_slip = TangentialSlip::no_reset;
+  CHECK(jumble_same_bits(o));
+  o.threads = 2;
+  CHECK(jumble_same_bits(o));
+}
+
+TEST_CASE("md wide kernels: the ellipse kernel's bits in a shaken box with 2 threads, rebuilds and other options", "[md]") {
+  const Material m;
+  Options o;
+  o.ellipse_force = EllipseForce::line_of_centres;
+  const Run scalar = run_disks(false, 2, 0.0003, false, m, o, true);
+  CHECK(scalar.rebuilds > 100);  // the literal force heats the box (docs/md.md): few contacts, many rebuilds
+  CHECK(scalar.contacts.size() > 10);
+  CHECK(identical(scalar, run_disks(true, 2, 0.0003, false, m, o, true)));
+  o = Options{};
+  o.clamp_attractive_normal_force = true;
+  o.tangential_slip = TangentialSlip::no_reset;
+  Material damped;
+  damped.pair_tangential_damping = 5.0;
+  CHECK(identical(run_disks(false, 1, 0.002, true, damped, o, true), run_disks(true, 1, 0.002, true, damped, o, true)));
 }
