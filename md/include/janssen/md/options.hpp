@@ -60,10 +60,10 @@ struct Options {
   // Why both, and the time steps they suit: docs/md.md, "Sleeping particles".
   double wake_speed = 0.05;
   double wake_force_ratio = 0.2;
-  // AVX2 where the CPU has it (checked at run time, wide_kernels_supported()): the pair loop of disks
-  // with the linear law, and for every shape and law the per-particle sums, velocity Verlet's
-  // half-kicks and the drift, four at a time; false: always the scalar kernels. The same bits either
-  // way (docs/md.md, "Disk kernel").
+  // AVX2 where the CPU has it (checked at run time, wide_kernels_supported()): the pair loops of disks
+  // and of ellipses with the linear law, and for every shape and law the per-particle sums, velocity
+  // Verlet's half-kicks and the drift, four at a time; false: always the scalar kernels. The same bits
+  // either way (docs/md.md, "Disk kernel" and "Ellipse kernel").
   bool wide_kernels = true;
 
   // Throws std::invalid_argument naming the field, its value and the constraint.
