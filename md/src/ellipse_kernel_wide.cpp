@@ -160,6 +160,64 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
   n += static_cast<std::size_t>(kCompress.count[bits]);
 }
 
+// One Perram-Wertheim iteration (perram_wertheim_from's loop body up to its convergence test) on the
+// lanes `act`: f'(l) = gd, f''(l) = gp at l with G = G(l); the outputs of the lanes in act become this
+// point's (first: every lane, the outputs unset before), finished on the quadratic model where converged;
+// conv: the lanes of act that converged.
+struct PwOut {
+  __m256d l, next, F, ux, uy;
+};
+template <bool first>
+JANSSEN_AVX2 void pw_eval(__m256d rx, __m256d ry, __m256d axx, __m256d axy, __m256d ayy, __m256d bxx, __m256d bxy,
+                          __m256d byy, __m256d l, __m256d gxx, __m256d gxy, __m256d gyy, __m256d det, __m256d q,
+                          __m256d act, __m256d tol, PwOut& out, __m256d& gd, __m256d& gp, __m256d& conv) {
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d m = _mm256_sub_pd(one, l);
+  const __m256d idet = _mm256_div_pd(one, det);
+  const __m256d ux = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gyy, rx), _mm256_mul_pd(gxy, ry)), idet);
+  const __m256d uy = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gxx, ry), _mm256_mul_pd(gxy, rx)), idet);
+  const __m256d aux = _mm256_add_pd(_mm256_mul_pd(axx, ux), _mm256_mul_pd(axy, uy));
+  const __m256d auy = _mm256_add_pd(_mm256_mul_pd(axy, ux), _mm256_mul_pd(ayy, uy));
+  const __m256d bux = _mm256_add_pd(_mm256_mul_pd(bxx, ux), _mm256_mul_pd(bxy, uy));
+  const __m256d buy = _mm256_add_pd(_mm256_mul_pd(bxy, ux), _mm256_mul_pd(byy, uy));
+  const __m256d uau = _mm256_add_pd(_mm256_mul_pd(ux, aux), _mm256_mul_pd(uy, auy));
+  const __m256d ubu = _mm256_add_pd(_mm256_mul_pd(ux, bux), _mm256_mul_pd(uy, buy));
+  const __m256d mm = _mm256_mul_pd(m, m), ll = _mm256_mul_pd(l, l);
+  gd = _mm256_sub_pd(_mm256_mul_pd(mm, uau), _mm256_mul_pd(ll, ubu));  // f'(l)
+  // f''(l) = -2 m uAu - 2 l uBu + 2 u'.w, u' = -G^-1 (B - A) u, w = m^2 A u - l^2 B u
+  const __m256d dx = _mm256_sub_pd(bux, aux), dy = _mm256_sub_pd(buy, auy);
+  const __m256d upx = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gyy, dx), _mm256_mul_pd(gxy, dy))), idet);
+  const __m256d upy = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gxx, dy), _mm256_mul_pd(gxy, dx))), idet);
+  const __m256d wx = _mm256_sub_pd(_mm256_mul_pd(mm, aux), _mm256_mul_pd(ll, bux));
+  const __m256d wy = _mm256_sub_pd(_mm256_mul_pd(mm, auy), _mm256_mul_pd(ll, buy));
+  gp = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(-2.0), m), uau),
+                                   _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), l), ubu)),
+                     _mm256_mul_pd(_mm256_set1_pd(2.0), _mm256_add_pd(_mm256_mul_pd(upx, wx), _mm256_mul_pd(upy, wy))));
+  const __m256d F = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(l, m), q), idet);  // r^T u = q / det
+  if constexpr (first) {
+    out = PwOut{l, l, F, ux, uy};
+  } else {
+    out.l = _mm256_blendv_pd(out.l, l, act);
+    out.next = _mm256_blendv_pd(out.next, l, act);
+    out.F = _mm256_blendv_pd(out.F, F, act);
+    out.ux = _mm256_blendv_pd(out.ux, ux, act);
+    out.uy = _mm256_blendv_pd(out.uy, uy, act);
+  }
+  // converged: gp < 0 and |f'| < tolerance (-gp); finished on the quadratic model when l + delta is in (0, 1)
+  conv = _mm256_and_pd(_mm256_cmp_pd(gp, zero, _CMP_LT_OQ),
+                       _mm256_cmp_pd(abs(gd), _mm256_mul_pd(tol, neg(gp)), _CMP_LT_OQ));
+  if constexpr (!first) conv = _mm256_and_pd(act, conv);
+  const __m256d delta = _mm256_div_pd(neg(gd), gp);
+  const __m256d ld = _mm256_add_pd(l, delta);
+  const __m256d inside =
+      _mm256_and_pd(conv, _mm256_and_pd(_mm256_cmp_pd(ld, zero, _CMP_GT_OQ), _mm256_cmp_pd(ld, one, _CMP_LT_OQ)));
+  out.l = _mm256_blendv_pd(out.l, ld, inside);
+  out.F = _mm256_blendv_pd(out.F, _mm256_add_pd(out.F, _mm256_mul_pd(_mm256_mul_pd(half, gd), delta)), inside);
+  out.ux = _mm256_blendv_pd(out.ux, _mm256_add_pd(out.ux, _mm256_mul_pd(delta, upx)), inside);
+  out.uy = _mm256_blendv_pd(out.uy, _mm256_add_pd(out.uy, _mm256_mul_pd(delta, upy)), inside);
+  out.next = _mm256_blendv_pd(out.next, out.l, conv);
+}
+
 // Pass 2 on the U groups of four survivors s[g + 4u .. g + 4u + 3] (distinct, or repeats within a
 // four). Every statement runs for each group in turn (the loops over u unroll), so that the groups'
 // dependency chains (divisions, square roots) overlap in the out-of-order window.
@@ -167,7 +225,6 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
 template <int U>
 JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::size_t g) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
-  const __m256d two = _mm256_set1_pd(2.0), minus_two = _mm256_set1_pd(-2.0);
   const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), sign = _mm256_set1_pd(-0.0);
 #define in(f) _mm256_load_pd(&s.v[Survivors::f][g + 4 * u])
   __m256d rx[U], ry[U], axx[U], axy[U], ayy[U], bxx[U], bxy[U], byy[U], l[U], gxx[U], gxy[U], gyy[U], det[U], q[U];
@@ -177,87 +234,55 @@ JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::s
     l[u] = in(l0), gxx[u] = in(gxx), gxy[u] = in(gxy), gyy[u] = in(gyy), det[u] = in(det), q[u] = in(q);
   }
 
-  // perram_wertheim_from: lanes iterate while `act`; each lane's outputs are those of its last iteration.
+  // perram_wertheim_from: every lane evaluates at l0; lanes not converged (act) go on, each lane's
+  // outputs those of its last evaluation.
   const __m256d tol = _mm256_set1_pd(e.tolerance);
-  __m256d lo[U], hi[U], act[U], out_l[U], out_next[U], out_F[U], out_ux[U], out_uy[U];
+  __m256d act[U], gd[U], gp[U], conv[U];
+  PwOut out[U];
+  int any = 0;
   JANSSEN_EACH {
-    lo[u] = zero, hi[u] = one, act[u] = ones;
-    out_l[u] = half, out_next[u] = half, out_F[u] = zero, out_ux[u] = zero, out_uy[u] = zero;
+    pw_eval<true>(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u],
+                  q[u], ones, tol, out[u], gd[u], gp[u], conv[u]);
+    act[u] = _mm256_andnot_pd(conv[u], ones);
+    any |= _mm256_movemask_pd(act[u]);
   }
-  for (int it = 1; it <= e.max_iterations; ++it) {
-    __m256d m[U], idet[U], ux[U], uy[U], aux[U], auy[U], bux[U], buy[U], uau[U], ubu[U], mm[U], ll[U], gd[U];
-    __m256d upx[U], upy[U], gp[U], gp_neg[U], conv[U], delta[U], ld[U], inside[U];
-    JANSSEN_EACH m[u] = _mm256_sub_pd(one, l[u]);
-    JANSSEN_EACH idet[u] = _mm256_div_pd(one, det[u]);
-    JANSSEN_EACH ux[u] = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gyy[u], rx[u]), _mm256_mul_pd(gxy[u], ry[u])), idet[u]);
-    JANSSEN_EACH uy[u] = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(gxx[u], ry[u]), _mm256_mul_pd(gxy[u], rx[u])), idet[u]);
-    JANSSEN_EACH aux[u] = _mm256_add_pd(_mm256_mul_pd(axx[u], ux[u]), _mm256_mul_pd(axy[u], uy[u]));
-    JANSSEN_EACH auy[u] = _mm256_add_pd(_mm256_mul_pd(axy[u], ux[u]), _mm256_mul_pd(ayy[u], uy[u]));
-    JANSSEN_EACH bux[u] = _mm256_add_pd(_mm256_mul_pd(bxx[u], ux[u]), _mm256_mul_pd(bxy[u], uy[u]));
-    JANSSEN_EACH buy[u] = _mm256_add_pd(_mm256_mul_pd(bxy[u], ux[u]), _mm256_mul_pd(byy[u], uy[u]));
-    JANSSEN_EACH uau[u] = _mm256_add_pd(_mm256_mul_pd(ux[u], aux[u]), _mm256_mul_pd(uy[u], auy[u]));
-    JANSSEN_EACH ubu[u] = _mm256_add_pd(_mm256_mul_pd(ux[u], bux[u]), _mm256_mul_pd(uy[u], buy[u]));
-    JANSSEN_EACH mm[u] = _mm256_mul_pd(m[u], m[u]);
-    JANSSEN_EACH ll[u] = _mm256_mul_pd(l[u], l[u]);
-    JANSSEN_EACH gd[u] = _mm256_sub_pd(_mm256_mul_pd(mm[u], uau[u]), _mm256_mul_pd(ll[u], ubu[u]));  // f'(l)
-    // f''(l) = -2 m uAu - 2 l uBu + 2 u'.w, u' = -G^-1 (B - A) u, w = m^2 A u - l^2 B u
-    JANSSEN_EACH {
-      const __m256d dx = _mm256_sub_pd(bux[u], aux[u]), dy = _mm256_sub_pd(buy[u], auy[u]);
-      upx[u] = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gyy[u], dx), _mm256_mul_pd(gxy[u], dy))), idet[u]);
-      upy[u] = _mm256_mul_pd(neg(_mm256_sub_pd(_mm256_mul_pd(gxx[u], dy), _mm256_mul_pd(gxy[u], dx))), idet[u]);
-    }
-    JANSSEN_EACH {
-      const __m256d wx = _mm256_sub_pd(_mm256_mul_pd(mm[u], aux[u]), _mm256_mul_pd(ll[u], bux[u]));
-      const __m256d wy = _mm256_sub_pd(_mm256_mul_pd(mm[u], auy[u]), _mm256_mul_pd(ll[u], buy[u]));
-      gp[u] = _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(minus_two, m[u]), uau[u]),
-                                          _mm256_mul_pd(_mm256_mul_pd(two, l[u]), ubu[u])),
-                            _mm256_mul_pd(two, _mm256_add_pd(_mm256_mul_pd(upx[u], wx), _mm256_mul_pd(upy[u], wy))));
-    }
-    JANSSEN_EACH {
-      const __m256d F = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(l[u], m[u]), q[u]), idet[u]);  // r^T u = q / det
-      out_l[u] = _mm256_blendv_pd(out_l[u], l[u], act[u]);
-      out_next[u] = _mm256_blendv_pd(out_next[u], l[u], act[u]);
-      out_F[u] = _mm256_blendv_pd(out_F[u], F, act[u]);
-      out_ux[u] = _mm256_blendv_pd(out_ux[u], ux[u], act[u]);
-      out_uy[u] = _mm256_blendv_pd(out_uy[u], uy[u], act[u]);
-    }
-    // converged: gp < 0 and |f'| < tolerance (-gp); finished on the quadratic model when l + delta is in (0, 1)
-    JANSSEN_EACH gp_neg[u] = _mm256_cmp_pd(gp[u], zero, _CMP_LT_OQ);
-    JANSSEN_EACH conv[u] = _mm256_and_pd(
-        act[u], _mm256_and_pd(gp_neg[u], _mm256_cmp_pd(abs(gd[u]), _mm256_mul_pd(tol, neg(gp[u])), _CMP_LT_OQ)));
-    JANSSEN_EACH delta[u] = _mm256_div_pd(neg(gd[u]), gp[u]);
-    JANSSEN_EACH ld[u] = _mm256_add_pd(l[u], delta[u]);
-    JANSSEN_EACH inside[u] = _mm256_and_pd(
-        conv[u], _mm256_and_pd(_mm256_cmp_pd(ld[u], zero, _CMP_GT_OQ), _mm256_cmp_pd(ld[u], one, _CMP_LT_OQ)));
-    JANSSEN_EACH {
-      out_l[u] = _mm256_blendv_pd(out_l[u], ld[u], inside[u]);
-      out_F[u] = _mm256_blendv_pd(out_F[u], _mm256_add_pd(out_F[u], _mm256_mul_pd(_mm256_mul_pd(half, gd[u]), delta[u])),
-                                  inside[u]);
-      out_ux[u] = _mm256_blendv_pd(out_ux[u], _mm256_add_pd(out_ux[u], _mm256_mul_pd(delta[u], upx[u])), inside[u]);
-      out_uy[u] = _mm256_blendv_pd(out_uy[u], _mm256_add_pd(out_uy[u], _mm256_mul_pd(delta[u], upy[u])), inside[u]);
-      out_next[u] = _mm256_blendv_pd(out_next[u], out_l[u], conv[u]);
-      act[u] = _mm256_andnot_pd(conv[u], act[u]);
-    }
-    // not converged: shrink the bracket; stop when it is below tolerance
-    int any = 0;
-    JANSSEN_EACH {
-      const __m256d rising = _mm256_cmp_pd(gd[u], zero, _CMP_GT_OQ);
-      lo[u] = _mm256_blendv_pd(lo[u], l[u], _mm256_and_pd(act[u], rising));
-      hi[u] = _mm256_blendv_pd(hi[u], l[u], _mm256_andnot_pd(rising, act[u]));
-      act[u] = _mm256_andnot_pd(_mm256_cmp_pd(_mm256_sub_pd(hi[u], lo[u]), tol, _CMP_LT_OQ), act[u]);
-      any |= _mm256_movemask_pd(act[u]);
-    }
-    if (any == 0) break;
-    // Newton step, or the bracket's midpoint when f'' >= 0 or the step leaves the bracket
-    JANSSEN_EACH {
-      const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo[u], hi[u]));
-      __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(l[u], _mm256_div_pd(gd[u], gp[u])), gp_neg[u]);
-      const __m256d ok = _mm256_and_pd(_mm256_cmp_pd(next, lo[u], _CMP_GT_OQ), _mm256_cmp_pd(next, hi[u], _CMP_LT_OQ));
-      next = _mm256_blendv_pd(mid, next, ok);
-      l[u] = _mm256_blendv_pd(l[u], next, act[u]);
-      pw_matrix4(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u], q[u]);
+  if (any != 0 && e.max_iterations > 1) {
+    __m256d lo[U], hi[U];
+    JANSSEN_EACH lo[u] = zero, hi[u] = one;
+    for (int it = 1;; ++it) {
+      // not converged at iteration it: shrink the bracket; stop when it is below tolerance
+      any = 0;
+      JANSSEN_EACH {
+        const __m256d rising = _mm256_cmp_pd(gd[u], zero, _CMP_GT_OQ);
+        lo[u] = _mm256_blendv_pd(lo[u], l[u], _mm256_and_pd(act[u], rising));
+        hi[u] = _mm256_blendv_pd(hi[u], l[u], _mm256_andnot_pd(rising, act[u]));
+        act[u] = _mm256_andnot_pd(_mm256_cmp_pd(_mm256_sub_pd(hi[u], lo[u]), tol, _CMP_LT_OQ), act[u]);
+        any |= _mm256_movemask_pd(act[u]);
+      }
+      if (any == 0 || it == e.max_iterations) break;
+      // Newton step, or the bracket's midpoint when f'' >= 0 or the step leaves the bracket
+      any = 0;
+      JANSSEN_EACH {
+        const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo[u], hi[u]));
+        const __m256d gp_neg = _mm256_cmp_pd(gp[u], zero, _CMP_LT_OQ);
+        __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(l[u], _mm256_div_pd(gd[u], gp[u])), gp_neg);
+        const __m256d ok =
+            _mm256_and_pd(_mm256_cmp_pd(next, lo[u], _CMP_GT_OQ), _mm256_cmp_pd(next, hi[u], _CMP_LT_OQ));
+        next = _mm256_blendv_pd(mid, next, ok);
+        l[u] = _mm256_blendv_pd(l[u], next, act[u]);
+        pw_matrix4(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u],
+                   q[u]);
+        pw_eval<false>(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u],
+                       det[u], q[u], act[u], tol, out[u], gd[u], gp[u], conv[u]);
+        act[u] = _mm256_andnot_pd(conv[u], act[u]);
+        any |= _mm256_movemask_pd(act[u]);
+      }
+      if (any == 0) break;
     }
   }
+  __m256d out_l[U], out_next[U], out_F[U], out_ux[U], out_uy[U];
+  JANSSEN_EACH out_l[u] = out[u].l, out_next[u] = out[u].next, out_F[u] = out[u].F, out_ux[u] = out[u].ux,
+               out_uy[u] = out[u].uy;
 
   // ellipse_ellipse_contact_past_rejection: the finish, touching when F < 1
   JANSSEN_EACH {
