@@ -295,6 +295,14 @@ __attribute__((target("avx2"), flatten)) void sin_cos_batch8_avx2(const double* 
   sin_cos_batch<8>(x, sin_x, cos_x);
 }
 
+__attribute__((target("avx2"), flatten)) void shape_matrices8_avx2(const double* angle, const double* a, const double* b,
+                                                                    ShapeMatrix* out) {
+  double two_angle[8], s2[8], c2[8];
+  for (int l = 0; l < 8; ++l) two_angle[l] = 2.0 * angle[l];
+  sin_cos_batch<8>(two_angle, s2, c2);
+  for (int l = 0; l < 8; ++l) out[l] = shape_matrix_from(a[l], b[l], s2[l], c2[l]);
+}
+
 __attribute__((target("avx2"))) void kick_avx2(const MoveArrays& m, std::size_t q0, std::size_t n4) {
   const __m256d half = _mm256_set1_pd(m.half);
   for (std::size_t c = 0; c < n4; ++c) {
@@ -314,6 +322,9 @@ __attribute__((target("avx2"))) void kick_avx2(const MoveArrays& m, std::size_t 
 bool cpu_has_avx2() { return false; }
 void pair_sums_avx2(const SumArrays&, std::size_t, std::size_t) {
   throw std::logic_error("janssen::md: pair_sums_avx2 called on a build without the AVX2 kernel");
+}
+void shape_matrices8_avx2(const double*, const double*, const double*, ShapeMatrix*) {
+  throw std::logic_error("janssen::md: shape_matrices8_avx2 called on a build without the AVX2 kernel");
 }
 void sin_cos_batch8_avx2(const double*, double*, double*) {
   throw std::logic_error("janssen::md: sin_cos_batch8_avx2 called on a build without the AVX2 kernel");

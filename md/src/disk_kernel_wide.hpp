@@ -58,6 +58,9 @@ void pair_sums_avx2(const SumArrays& s, std::size_t q0, std::size_t n4);
 
 // detail::sin_cos_batch<8> (contact_geometry.hpp) compiled for AVX2: the same bits, four lanes a vector.
 void sin_cos_batch8_avx2(const double* x, double* sin_x, double* cos_x);
+// The shape matrices of eight ellipses out[l] = shape_matrix_from(a[l], b[l], sin 2t, cos 2t), t = angle[l],
+// as kick_drift forms them (2 angle, sin_cos_batch<8>), compiled for AVX2.
+void shape_matrices8_avx2(const double* angle, const double* a, const double* b, ShapeMatrix* out);
 
 // Velocity Verlet's second half v += F dt/2m on particles q0 .. q0 + 4 n4 - 1 (MoveArrays'
 // fx, fy, torque, mass, inertia, vx, vy, omega, vel and half).

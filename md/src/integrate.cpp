@@ -90,7 +90,11 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
       bool consecutive = wide_moves && count == B;
       for (std::ptrdiff_t l = 1; l < count && consecutive; ++l)
         consecutive = awake[static_cast<std::size_t>(first + l)] == q0 + static_cast<std::uint32_t>(l);
-      if (consecutive) my_max = detail::kick_drift_avx2(m, q0, B / 4, my_max);  // move, four at a time
+      if (consecutive) {  // move, then the shape matrices, in AVX2
+        my_max = detail::kick_drift_avx2(m, q0, B / 4, my_max);
+        detail::shape_matrices8_avx2(&p.angle[q0], &p.a[q0], &p.b[q0], &shape_m[q0]);
+        continue;
+      }
       for (std::ptrdiff_t l = 0; l < count; ++l) {
         const std::size_t q = awake[static_cast<std::size_t>(first + l)];
         if (!consecutive) move(q);
