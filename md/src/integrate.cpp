@@ -97,7 +97,7 @@ void System::Impl::kick_drift(double dt, double half, double& my_max) {
       }
       for (std::ptrdiff_t l = 0; l < count; ++l) {
         const std::size_t q = awake[static_cast<std::size_t>(first + l)];
-        if (!consecutive) move(q);
+        move(q);
         two_angle[l] = 2.0 * p.angle[q];
       }
       static_assert(B == 8, "sin_cos_batch8_avx2 takes eight");
