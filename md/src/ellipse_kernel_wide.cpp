@@ -70,7 +70,7 @@ JANSSEN_AVX2 void compress_store(double* dst, __m256d v, __m256i perm) {
 // The inputs of the pairs past the rejections (pass 1 -> pass 2), one entry per pair.
 struct Survivors {
   static constexpr std::size_t N = kEllipseBlock + 4;
-  enum Field { rx, ry, d2, l0, gxx, gxy, gyy, det, q, xi, yi, xj, yj, axx, axy, ayy, bxx, bxy, byy, fields };
+  enum Field { l0, xi, yi, xj, yj, axx, axy, ayy, bxx, bxy, byy, fields };  // r and G(l0) are formed again
   alignas(32) double v[fields][N];
   std::uint32_t k[N];
 };
@@ -149,10 +149,8 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
   const int bits = _mm256_movemask_pd(survive) & ((1 << valid) - 1);
   const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.idx[bits]));
 #define JANSSEN_OUT(f) compress_store(&s.v[Survivors::f][n], f, perm)
-  JANSSEN_OUT(rx), JANSSEN_OUT(ry), JANSSEN_OUT(d2), JANSSEN_OUT(l0), JANSSEN_OUT(gxx), JANSSEN_OUT(gxy);
-  JANSSEN_OUT(gyy), JANSSEN_OUT(det), JANSSEN_OUT(q), JANSSEN_OUT(xi), JANSSEN_OUT(yi), JANSSEN_OUT(xj);
-  JANSSEN_OUT(yj), JANSSEN_OUT(axx), JANSSEN_OUT(axy), JANSSEN_OUT(ayy), JANSSEN_OUT(bxx), JANSSEN_OUT(bxy);
-  JANSSEN_OUT(byy);
+  JANSSEN_OUT(l0), JANSSEN_OUT(xi), JANSSEN_OUT(yi), JANSSEN_OUT(xj), JANSSEN_OUT(yj), JANSSEN_OUT(axx);
+  JANSSEN_OUT(axy), JANSSEN_OUT(ayy), JANSSEN_OUT(bxx), JANSSEN_OUT(bxy), JANSSEN_OUT(byy);
 #undef JANSSEN_OUT
   const __m256i k32 = _mm256_permutevar8x32_epi32(
       _mm256_castsi128_si256(kv), _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.idx32[bits])));
@@ -229,9 +227,10 @@ JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::s
 #define in(f) _mm256_load_pd(&s.v[Survivors::f][g + 4 * u])
   __m256d rx[U], ry[U], axx[U], axy[U], ayy[U], bxx[U], bxy[U], byy[U], l[U], gxx[U], gxy[U], gyy[U], det[U], q[U];
   JANSSEN_EACH {
-    rx[u] = in(rx), ry[u] = in(ry);
+    rx[u] = _mm256_sub_pd(in(xj), in(xi)), ry[u] = _mm256_sub_pd(in(yj), in(yi));
     axx[u] = in(axx), axy[u] = in(axy), ayy[u] = in(ayy), bxx[u] = in(bxx), bxy[u] = in(bxy), byy[u] = in(byy);
-    l[u] = in(l0), gxx[u] = in(gxx), gxy[u] = in(gxy), gyy[u] = in(gyy), det[u] = in(det), q[u] = in(q);
+    l[u] = in(l0);
+    pw_matrix4(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u], q[u]);
   }
 
   // perram_wertheim_from: every lane evaluates at l0; lanes not converged (act) go on, each lane's
@@ -294,7 +293,7 @@ JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::s
   int touching[U];
   JANSSEN_EACH touch[u] = _mm256_cmp_pd(out_F[u], one, _CMP_LT_OQ);
   JANSSEN_EACH touching[u] = _mm256_movemask_pd(touch[u]);
-  JANSSEN_EACH d[u] = _mm256_sqrt_pd(in(d2));
+  JANSSEN_EACH d[u] = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(rx[u], rx[u]), _mm256_mul_pd(ry[u], ry[u])));
   JANSSEN_EACH sF[u] = _mm256_sqrt_pd(out_F[u]);
   JANSSEN_EACH su[u] = _mm256_sqrt_pd(
       _mm256_add_pd(_mm256_mul_pd(out_ux[u], out_ux[u]), _mm256_mul_pd(out_uy[u], out_uy[u])));
