@@ -31,8 +31,10 @@ JANSSEN_AVX2 __m256d load4(const double* base, const std::uint32_t* q) {
 // The columns xx, xy, yy of the shape matrices s[q[0..3]].
 JANSSEN_AVX2 void shape_columns(const ShapeMatrix* s, const std::uint32_t* q, __m256d& xx, __m256d& xy, __m256d& yy) {
   static_assert(sizeof(ShapeMatrix) == 3 * sizeof(double), "ShapeMatrix is three doubles");
-  const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&s[q[0]].xx)), _mm_loadu_pd(&s[q[2]].xx), 1);
-  const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&s[q[1]].xx)), _mm_loadu_pd(&s[q[3]].xx), 1);
+  const __m256d r02 =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&s[q[0]].xx)), _mm_loadu_pd(&s[q[2]].xx), 1);
+  const __m256d r13 =
+      _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&s[q[1]].xx)), _mm_loadu_pd(&s[q[3]].xx), 1);
   xx = _mm256_unpacklo_pd(r02, r13);
   xy = _mm256_unpackhi_pd(r02, r13);
   yy = _mm256_set_pd(s[q[3]].yy, s[q[2]].yy, s[q[1]].yy, s[q[0]].yy);
@@ -121,8 +123,7 @@ JANSSEN_AVX2 void reject4(const EllipsePairArrays& e, const std::uint32_t* ak, i
   __m256d gxx, gxy, gyy, det, q;
   pw_matrix4(rx, ry, axx, axy, ayy, bxx, bxy, byy, l0, gxx, gxy, gyy, det, q);
   // pw_separated: l (1 - l) q >= det
-  const __m256d separated =
-      _mm256_cmp_pd(_mm256_mul_pd(_mm256_mul_pd(l0, _mm256_sub_pd(one, l0)), q), det, _CMP_GE_OQ);
+  const __m256d separated = _mm256_cmp_pd(_mm256_mul_pd(_mm256_mul_pd(l0, _mm256_sub_pd(one, l0)), q), det, _CMP_GE_OQ);
   const __m256d rejected = _mm256_or_pd(_mm256_or_pd(apart, at_centre), separated);
   const __m256d survive = _mm256_andnot_pd(rejected, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)));
   // records
@@ -216,154 +217,174 @@ JANSSEN_AVX2 void pw_eval(__m256d rx, __m256d ry, __m256d axx, __m256d axy, __m2
   out.next = _mm256_blendv_pd(out.next, out.l, conv);
 }
 
-// Pass 2 on the U groups of four survivors s[g + 4u .. g + 4u + 3] (distinct, or repeats within a
-// four). Every statement runs for each group in turn (the loops over u unroll), so that the groups'
-// dependency chains (divisions, square roots) overlap in the out-of-order window.
-#define JANSSEN_EACH for (int u = 0; u < U; ++u)
-template <int U>
-JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::size_t g) {
-  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
-  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), sign = _mm256_set1_pd(-0.0);
-#define in(f) _mm256_load_pd(&s.v[Survivors::f][g + 4 * u])
-  __m256d rx[U], ry[U], axx[U], axy[U], ayy[U], bxx[U], bxy[U], byy[U], l[U], gxx[U], gxy[U], gyy[U], det[U], q[U];
-  JANSSEN_EACH {
-    rx[u] = _mm256_sub_pd(in(xj), in(xi)), ry[u] = _mm256_sub_pd(in(yj), in(yi));
-    axx[u] = in(axx), axy[u] = in(axy), ayy[u] = in(ayy), bxx[u] = in(bxx), bxy[u] = in(bxy), byy[u] = in(byy);
-    l[u] = in(l0);
-    pw_matrix4(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u], q[u]);
-  }
+// The inputs of four survivors: r = c_j - c_i, the shape matrices A (of i) and B (of j).
+struct PwIn {
+  __m256d rx, ry, axx, axy, ayy, bxx, bxy, byy;
+};
 
-  // perram_wertheim_from: every lane evaluates at l0; lanes not converged (act) go on, each lane's
-  // outputs those of its last evaluation.
-  const __m256d tol = _mm256_set1_pd(e.tolerance);
+#define JANSSEN_EACH for (int u = 0; u < U; ++u)
+
+// perram_wertheim_from on U groups of four lanes from l (l0, with G = G(l0) in gxx .. q): every lane
+// evaluates at l0; the lanes not converged (act) go on, each lane's outputs those of its last evaluation.
+template <int U>
+JANSSEN_AVX2 void pw_lanes(const EllipsePairArrays& e, const PwIn (&p)[U], __m256d (&l)[U], __m256d (&gxx)[U],
+                           __m256d (&gxy)[U], __m256d (&gyy)[U], __m256d (&det)[U], __m256d (&q)[U], PwOut (&out)[U]) {
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), tol = _mm256_set1_pd(e.tolerance);
   __m256d act[U], gd[U], gp[U], conv[U];
-  PwOut out[U];
   int any = 0;
   JANSSEN_EACH {
-    pw_eval<true>(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u],
-                  q[u], ones, tol, out[u], gd[u], gp[u], conv[u]);
+    pw_eval<true>(p[u].rx, p[u].ry, p[u].axx, p[u].axy, p[u].ayy, p[u].bxx, p[u].bxy, p[u].byy, l[u], gxx[u], gxy[u],
+                  gyy[u], det[u], q[u], ones, tol, out[u], gd[u], gp[u], conv[u]);
     act[u] = _mm256_andnot_pd(conv[u], ones);
     any |= _mm256_movemask_pd(act[u]);
   }
-  if (any != 0 && e.max_iterations > 1) {
-    __m256d lo[U], hi[U];
-    JANSSEN_EACH lo[u] = zero, hi[u] = one;
-    for (int it = 1;; ++it) {
-      // not converged at iteration it: shrink the bracket; stop when it is below tolerance
-      any = 0;
-      JANSSEN_EACH {
-        const __m256d rising = _mm256_cmp_pd(gd[u], zero, _CMP_GT_OQ);
-        lo[u] = _mm256_blendv_pd(lo[u], l[u], _mm256_and_pd(act[u], rising));
-        hi[u] = _mm256_blendv_pd(hi[u], l[u], _mm256_andnot_pd(rising, act[u]));
-        act[u] = _mm256_andnot_pd(_mm256_cmp_pd(_mm256_sub_pd(hi[u], lo[u]), tol, _CMP_LT_OQ), act[u]);
-        any |= _mm256_movemask_pd(act[u]);
-      }
-      if (any == 0 || it == e.max_iterations) break;
-      // Newton step, or the bracket's midpoint when f'' >= 0 or the step leaves the bracket
-      any = 0;
-      JANSSEN_EACH {
-        const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo[u], hi[u]));
-        const __m256d gp_neg = _mm256_cmp_pd(gp[u], zero, _CMP_LT_OQ);
-        __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(l[u], _mm256_div_pd(gd[u], gp[u])), gp_neg);
-        const __m256d ok =
-            _mm256_and_pd(_mm256_cmp_pd(next, lo[u], _CMP_GT_OQ), _mm256_cmp_pd(next, hi[u], _CMP_LT_OQ));
-        next = _mm256_blendv_pd(mid, next, ok);
-        l[u] = _mm256_blendv_pd(l[u], next, act[u]);
-        pw_matrix4(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u], det[u],
-                   q[u]);
-        pw_eval<false>(rx[u], ry[u], axx[u], axy[u], ayy[u], bxx[u], bxy[u], byy[u], l[u], gxx[u], gxy[u], gyy[u],
-                       det[u], q[u], act[u], tol, out[u], gd[u], gp[u], conv[u]);
-        act[u] = _mm256_andnot_pd(conv[u], act[u]);
-        any |= _mm256_movemask_pd(act[u]);
-      }
-      if (any == 0) break;
+  if (any == 0 || e.max_iterations == 1) return;
+  __m256d lo[U], hi[U];
+  JANSSEN_EACH lo[u] = zero, hi[u] = one;
+  for (int it = 1;; ++it) {
+    // not converged at iteration it: shrink the bracket; stop when it is below tolerance
+    any = 0;
+    JANSSEN_EACH {
+      const __m256d rising = _mm256_cmp_pd(gd[u], zero, _CMP_GT_OQ);
+      lo[u] = _mm256_blendv_pd(lo[u], l[u], _mm256_and_pd(act[u], rising));
+      hi[u] = _mm256_blendv_pd(hi[u], l[u], _mm256_andnot_pd(rising, act[u]));
+      act[u] = _mm256_andnot_pd(_mm256_cmp_pd(_mm256_sub_pd(hi[u], lo[u]), tol, _CMP_LT_OQ), act[u]);
+      any |= _mm256_movemask_pd(act[u]);
     }
+    if (any == 0 || it == e.max_iterations) return;
+    // Newton step, or the bracket's midpoint when f'' >= 0 or the step leaves the bracket
+    any = 0;
+    JANSSEN_EACH {
+      const __m256d mid = _mm256_mul_pd(half, _mm256_add_pd(lo[u], hi[u]));
+      const __m256d gp_neg = _mm256_cmp_pd(gp[u], zero, _CMP_LT_OQ);
+      __m256d next = _mm256_blendv_pd(mid, _mm256_sub_pd(l[u], _mm256_div_pd(gd[u], gp[u])), gp_neg);
+      const __m256d ok = _mm256_and_pd(_mm256_cmp_pd(next, lo[u], _CMP_GT_OQ), _mm256_cmp_pd(next, hi[u], _CMP_LT_OQ));
+      next = _mm256_blendv_pd(mid, next, ok);
+      l[u] = _mm256_blendv_pd(l[u], next, act[u]);
+      pw_matrix4(p[u].rx, p[u].ry, p[u].axx, p[u].axy, p[u].ayy, p[u].bxx, p[u].bxy, p[u].byy, l[u], gxx[u], gxy[u],
+                 gyy[u], det[u], q[u]);
+      pw_eval<false>(p[u].rx, p[u].ry, p[u].axx, p[u].axy, p[u].ayy, p[u].bxx, p[u].bxy, p[u].byy, l[u], gxx[u], gxy[u],
+                     gyy[u], det[u], q[u], act[u], tol, out[u], gd[u], gp[u], conv[u]);
+      act[u] = _mm256_andnot_pd(conv[u], act[u]);
+      any |= _mm256_movemask_pd(act[u]);
+    }
+    if (any == 0) return;
   }
-  __m256d out_l[U], out_next[U], out_F[U], out_ux[U], out_uy[U];
-  JANSSEN_EACH out_l[u] = out[u].l, out_next[u] = out[u].next, out_F[u] = out[u].F, out_ux[u] = out[u].ux,
-               out_uy[u] = out[u].uy;
+}
+
+// The geometry of four contacts (ContactGeometry lane by lane) and the centres.
+struct Geometry4 {
+  __m256d nx, ny, cx, cy, overlap, xi, yi, xj, yj;
+};
+
+// pair_force_from<EllipseLinear> for the four survivors ak[0..3] with geometry c; touching: their
+// lanes with F < 1 (mask and bits). Writes their records.
+JANSSEN_AVX2 void force_records4(const EllipsePairArrays& e, const std::uint32_t* ak, const Geometry4& c, __m256d touch,
+                                 int touching) {
+  const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+  const __m256d gamma = _mm256_set1_pd(e.gamma), kt = _mm256_set1_pd(e.kt);
+  std::uint32_t i[4], j[4];
+  for (int l = 0; l < 4; ++l) {
+    i[l] = e.pair_i[ak[l]];
+    j[l] = e.pair_j[ak[l]];
+  }
+  const __m256d rix = _mm256_sub_pd(c.cx, c.xi), riy = _mm256_sub_pd(c.cy, c.yi);
+  const __m256d rjx = _mm256_sub_pd(c.cx, c.xj), rjy = _mm256_sub_pd(c.cy, c.yj);
+  const __m256d vxi = load4(e.vx, i), vyi = load4(e.vy, i), omi = load4(e.omega, i);
+  const __m256d vxj = load4(e.vx, j), vyj = load4(e.vy, j), omj = load4(e.omega, j);
+  const __m256d dvx =
+      _mm256_sub_pd(_mm256_sub_pd(vxi, _mm256_mul_pd(omi, riy)), _mm256_sub_pd(vxj, _mm256_mul_pd(omj, rjy)));
+  const __m256d dvy =
+      _mm256_sub_pd(_mm256_add_pd(vyi, _mm256_mul_pd(omi, rix)), _mm256_add_pd(vyj, _mm256_mul_pd(omj, rjx)));
+  const __m256d vn = _mm256_add_pd(_mm256_mul_pd(dvx, c.nx), _mm256_mul_pd(dvy, c.ny));
+  const __m256d vt = _mm256_add_pd(_mm256_mul_pd(neg(dvx), c.ny), _mm256_mul_pd(dvy, c.nx));
+  // LinearNormalLaw::force
+  __m256d fn = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(e.k), c.overlap), _mm256_mul_pd(_mm256_set1_pd(e.nu), vn));
+  if (e.clamp) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
+  // TangentialLaw::force
+  __m256d xi_s = _mm256_add_pd(load4(e.spring, ak), _mm256_mul_pd(vt, _mm256_set1_pd(e.dt)));
+  const __m256d trial = _mm256_sub_pd(_mm256_mul_pd(neg(kt), xi_s), _mm256_mul_pd(gamma, vt));
+  const __m256d cap = _mm256_mul_pd(_mm256_set1_pd(e.mu), abs(fn));
+  const __m256d within = _mm256_cmp_pd(abs(trial), cap, _CMP_LE_OQ);
+  const __m256d capped = _mm256_or_pd(abs(cap), _mm256_and_pd(sign, trial));  // copysign(cap, trial)
+  const __m256d ft = _mm256_blendv_pd(capped, trial, within);
+  if (e.reset && e.kt > 0.0 && _mm256_movemask_pd(within) != 0xf)
+    xi_s = _mm256_blendv_pd(_mm256_div_pd(neg(_mm256_add_pd(ft, _mm256_mul_pd(gamma, vt))), kt), xi_s, within);
+  const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(neg(fn), c.nx), _mm256_mul_pd(ft, c.ny));
+  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(neg(fn), c.ny), _mm256_mul_pd(ft, c.nx));
+  const __m256d ti = _mm256_sub_pd(_mm256_mul_pd(rix, fy), _mm256_mul_pd(riy, fx));
+  const __m256d tj = neg(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)));
+  wide::store_records(wide::PairRecords{e.spring, e.force, e.view, e.touch}, ak, false, touching, touch, xi_s, fx, fy,
+                      ti, tj, c.nx, c.ny, c.cx, c.cy, c.overlap, fn, ft);
+}
+
+// Pass 2 on the U groups of four survivors s[g + 4u .. g + 4u + 3] (distinct, or repeats within a
+// four). Every statement runs for each group in turn (the loops over u unroll), so that the groups'
+// dependency chains (divisions, square roots) overlap in the out-of-order window.
+template <int U>
+JANSSEN_AVX2 void contact(const EllipsePairArrays& e, const Survivors& s, std::size_t g) {
+  const __m256d one = _mm256_set1_pd(1.0);
+#define in(f) _mm256_load_pd(&s.v[Survivors::f][g + 4 * u])
+  PwIn p[U];
+  Geometry4 c[U];
+  __m256d l[U], gxx[U], gxy[U], gyy[U], det[U], q[U];
+  JANSSEN_EACH {
+    c[u].xi = in(xi), c[u].yi = in(yi), c[u].xj = in(xj), c[u].yj = in(yj);
+    p[u] = PwIn{_mm256_sub_pd(c[u].xj, c[u].xi),
+                _mm256_sub_pd(c[u].yj, c[u].yi),
+                in(axx),
+                in(axy),
+                in(ayy),
+                in(bxx),
+                in(bxy),
+                in(byy)};
+    l[u] = in(l0);
+    pw_matrix4(p[u].rx, p[u].ry, p[u].axx, p[u].axy, p[u].ayy, p[u].bxx, p[u].bxy, p[u].byy, l[u], gxx[u], gxy[u],
+               gyy[u], det[u], q[u]);
+  }
+#undef in
+  PwOut out[U];
+  pw_lanes<U>(e, p, l, gxx, gxy, gyy, det, q, out);
 
   // ellipse_ellipse_contact_past_rejection: the finish, touching when F < 1
   JANSSEN_EACH {
     alignas(32) double lam[4];
-    _mm256_store_pd(lam, out_next[u]);
+    _mm256_store_pd(lam, out[u].next);
     for (int k = 0; k < 4; ++k) e.lambda[s.k[g + 4 * u + k]] = lam[k];
   }
-  __m256d touch[U], d[U], sF[U], su[U], inv[U], overlap[U], px[U], py[U], nx[U], ny[U], cx[U], cy[U], xi[U], yi[U];
-  int touching[U];
-  JANSSEN_EACH touch[u] = _mm256_cmp_pd(out_F[u], one, _CMP_LT_OQ);
-  JANSSEN_EACH touching[u] = _mm256_movemask_pd(touch[u]);
-  JANSSEN_EACH d[u] = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(rx[u], rx[u]), _mm256_mul_pd(ry[u], ry[u])));
-  JANSSEN_EACH sF[u] = _mm256_sqrt_pd(out_F[u]);
-  JANSSEN_EACH su[u] = _mm256_sqrt_pd(
-      _mm256_add_pd(_mm256_mul_pd(out_ux[u], out_ux[u]), _mm256_mul_pd(out_uy[u], out_uy[u])));
+  __m256d touch[U], d[U], sF[U], su[U], inv[U], px[U], py[U];
+  JANSSEN_EACH touch[u] = _mm256_cmp_pd(out[u].F, one, _CMP_LT_OQ);
+  JANSSEN_EACH d[u] = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(p[u].rx, p[u].rx), _mm256_mul_pd(p[u].ry, p[u].ry)));
+  JANSSEN_EACH sF[u] = _mm256_sqrt_pd(out[u].F);
+  JANSSEN_EACH su[u] =
+      _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(out[u].ux, out[u].ux), _mm256_mul_pd(out[u].uy, out[u].uy)));
   JANSSEN_EACH inv[u] = _mm256_div_pd(one, _mm256_mul_pd(sF[u], su[u]));
-  JANSSEN_EACH overlap[u] = _mm256_mul_pd(d[u], _mm256_sub_pd(_mm256_mul_pd(su[u], inv[u]), one));
+  JANSSEN_EACH c[u].overlap = _mm256_mul_pd(d[u], _mm256_sub_pd(_mm256_mul_pd(su[u], inv[u]), one));
   JANSSEN_EACH {
-    const __m256d mo = _mm256_sub_pd(one, out_l[u]);
-    px[u] = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(axx[u], out_ux[u]), _mm256_mul_pd(axy[u], out_uy[u])));
-    py[u] = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(axy[u], out_ux[u]), _mm256_mul_pd(ayy[u], out_uy[u])));
+    const __m256d mo = _mm256_sub_pd(one, out[u].l);
+    px[u] = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(p[u].axx, out[u].ux), _mm256_mul_pd(p[u].axy, out[u].uy)));
+    py[u] = _mm256_mul_pd(mo, _mm256_add_pd(_mm256_mul_pd(p[u].axy, out[u].ux), _mm256_mul_pd(p[u].ayy, out[u].uy)));
   }
-  JANSSEN_EACH xi[u] = in(xi), yi[u] = in(yi);
   if (e.line_of_centres) {
     JANSSEN_EACH {
       const __m256d id = _mm256_div_pd(one, d[u]);
-      nx[u] = _mm256_mul_pd(rx[u], id);
-      ny[u] = _mm256_mul_pd(ry[u], id);
-      const __m256d sp = _mm256_add_pd(_mm256_mul_pd(px[u], nx[u]), _mm256_mul_pd(py[u], ny[u]));
-      cx[u] = _mm256_add_pd(xi[u], _mm256_mul_pd(sp, nx[u]));
-      cy[u] = _mm256_add_pd(yi[u], _mm256_mul_pd(sp, ny[u]));
+      c[u].nx = _mm256_mul_pd(p[u].rx, id);
+      c[u].ny = _mm256_mul_pd(p[u].ry, id);
+      const __m256d sp = _mm256_add_pd(_mm256_mul_pd(px[u], c[u].nx), _mm256_mul_pd(py[u], c[u].ny));
+      c[u].cx = _mm256_add_pd(c[u].xi, _mm256_mul_pd(sp, c[u].nx));
+      c[u].cy = _mm256_add_pd(c[u].yi, _mm256_mul_pd(sp, c[u].ny));
     }
   } else {
     JANSSEN_EACH {
       const __m256d un = _mm256_mul_pd(sF[u], inv[u]);
-      nx[u] = _mm256_mul_pd(out_ux[u], un);
-      ny[u] = _mm256_mul_pd(out_uy[u], un);
-      cx[u] = _mm256_add_pd(xi[u], px[u]);
-      cy[u] = _mm256_add_pd(yi[u], py[u]);
+      c[u].nx = _mm256_mul_pd(out[u].ux, un);
+      c[u].ny = _mm256_mul_pd(out[u].uy, un);
+      c[u].cx = _mm256_add_pd(c[u].xi, px[u]);
+      c[u].cy = _mm256_add_pd(c[u].yi, py[u]);
     }
   }
-
-  // pair_force_from<EllipseLinear>
-  const __m256d k = _mm256_set1_pd(e.k), nu = _mm256_set1_pd(e.nu), dt = _mm256_set1_pd(e.dt);
-  const __m256d gamma = _mm256_set1_pd(e.gamma), kt = _mm256_set1_pd(e.kt), mu = _mm256_set1_pd(e.mu);
-  JANSSEN_EACH {
-    const std::uint32_t* ak = &s.k[g + 4 * u];
-    std::uint32_t i[4], j[4];
-    for (int c = 0; c < 4; ++c) {
-      i[c] = e.pair_i[ak[c]];
-      j[c] = e.pair_j[ak[c]];
-    }
-    const __m256d rix = _mm256_sub_pd(cx[u], xi[u]), riy = _mm256_sub_pd(cy[u], yi[u]);
-    const __m256d rjx = _mm256_sub_pd(cx[u], in(xj)), rjy = _mm256_sub_pd(cy[u], in(yj));
-    const __m256d vxi = load4(e.vx, i), vyi = load4(e.vy, i), omi = load4(e.omega, i);
-    const __m256d vxj = load4(e.vx, j), vyj = load4(e.vy, j), omj = load4(e.omega, j);
-    const __m256d dvx =
-        _mm256_sub_pd(_mm256_sub_pd(vxi, _mm256_mul_pd(omi, riy)), _mm256_sub_pd(vxj, _mm256_mul_pd(omj, rjy)));
-    const __m256d dvy =
-        _mm256_sub_pd(_mm256_add_pd(vyi, _mm256_mul_pd(omi, rix)), _mm256_add_pd(vyj, _mm256_mul_pd(omj, rjx)));
-    const __m256d vn = _mm256_add_pd(_mm256_mul_pd(dvx, nx[u]), _mm256_mul_pd(dvy, ny[u]));
-    const __m256d vt = _mm256_add_pd(_mm256_mul_pd(neg(dvx), ny[u]), _mm256_mul_pd(dvy, nx[u]));
-    // LinearNormalLaw::force
-    __m256d fn = _mm256_add_pd(_mm256_mul_pd(k, overlap[u]), _mm256_mul_pd(nu, vn));
-    if (e.clamp) fn = _mm256_blendv_pd(fn, zero, _mm256_cmp_pd(fn, zero, _CMP_LT_OQ));
-    // TangentialLaw::force
-    __m256d xi_s = _mm256_add_pd(load4(e.spring, ak), _mm256_mul_pd(vt, dt));
-    const __m256d trial = _mm256_sub_pd(_mm256_mul_pd(neg(kt), xi_s), _mm256_mul_pd(gamma, vt));
-    const __m256d cap = _mm256_mul_pd(mu, abs(fn));
-    const __m256d within = _mm256_cmp_pd(abs(trial), cap, _CMP_LE_OQ);
-    const __m256d capped = _mm256_or_pd(abs(cap), _mm256_and_pd(sign, trial));  // copysign(cap, trial)
-    const __m256d ft = _mm256_blendv_pd(capped, trial, within);
-    if (e.reset && e.kt > 0.0 && _mm256_movemask_pd(within) != 0xf)
-      xi_s = _mm256_blendv_pd(_mm256_div_pd(neg(_mm256_add_pd(ft, _mm256_mul_pd(gamma, vt))), kt), xi_s, within);
-    const __m256d fx = _mm256_sub_pd(_mm256_mul_pd(neg(fn), nx[u]), _mm256_mul_pd(ft, ny[u]));
-    const __m256d fy = _mm256_add_pd(_mm256_mul_pd(neg(fn), ny[u]), _mm256_mul_pd(ft, nx[u]));
-    const __m256d ti = _mm256_sub_pd(_mm256_mul_pd(rix, fy), _mm256_mul_pd(riy, fx));
-    const __m256d tj = neg(_mm256_sub_pd(_mm256_mul_pd(rjx, fy), _mm256_mul_pd(rjy, fx)));
-    wide::store_records(wide::PairRecords{e.spring, e.force, e.view, e.touch}, ak, false, touching[u], touch[u], xi_s,
-                        fx, fy, ti, tj, nx[u], ny[u], cx[u], cy[u], overlap[u], fn, ft);
-  }
-#undef in
+  JANSSEN_EACH force_records4(e, &s.k[g + 4 * u], c[u], touch[u], _mm256_movemask_pd(touch[u]));
 }
 #undef JANSSEN_EACH
 
@@ -386,7 +407,7 @@ __attribute__((target("avx2"))) void ellipse_linear_pairs_avx2(const EllipsePair
     reject4(e, ak, valid, s, n);
   }
   if (n == 0) return;
-  // Repeat the last survivor in the next three entries (the rest of its four), without a branch.
+    // Repeat the last survivor in the next three entries (the rest of its four), without a branch.
 #pragma GCC unroll 4
   for (std::size_t t = n; t < n + 3; ++t) {
 #pragma GCC unroll 32

@@ -20,10 +20,10 @@ struct EllipsePairArrays {
   PairForce* force;
   ContactView* view;
   std::uint32_t* touch;
-  double k, nu, kt;    // LinearNormalLaw stiffness, damping, tangential_stiffness
-  bool clamp;          // LinearNormalLaw clamp_attractive
-  double gamma, mu;    // TangentialLaw damping, friction
-  bool reset;          // TangentialSlip::reset_to_cap
+  double k, nu, kt;  // LinearNormalLaw stiffness, damping, tangential_stiffness
+  bool clamp;        // LinearNormalLaw clamp_attractive
+  double gamma, mu;  // TangentialLaw damping, friction
+  bool reset;        // TangentialSlip::reset_to_cap
   double dt;
   bool line_of_centres;  // Options::ellipse_force == EllipseForce::line_of_centres
   int max_iterations;    // Options::pw_max_iterations

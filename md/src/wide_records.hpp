@@ -28,10 +28,12 @@ struct PairRecords {
 // The records of four pairs ak[0..3] (contiguous: ak[l] = ak[0] + l): pairs apart get spring 0,
 // force 0 (+0.0 bits, as clear_pair) and keep their view; touching: the bit l of `touching`, the
 // lanes of the mask `touch`.
-__attribute__((target("avx2"), always_inline)) inline void store_records(
-    const PairRecords& d, const std::uint32_t* ak, bool contiguous, int touching, __m256d touch, __m256d xi_s,
-    __m256d fx, __m256d fy, __m256d ti, __m256d tj, __m256d nx, __m256d ny, __m256d cx, __m256d cy,
-    __m256d overlap, __m256d fn, __m256d ft) {
+__attribute__((target("avx2"), always_inline)) inline void store_records(const PairRecords& d, const std::uint32_t* ak,
+                                                                         bool contiguous, int touching, __m256d touch,
+                                                                         __m256d xi_s, __m256d fx, __m256d fy,
+                                                                         __m256d ti, __m256d tj, __m256d nx, __m256d ny,
+                                                                         __m256d cx, __m256d cy, __m256d overlap,
+                                                                         __m256d fn, __m256d ft) {
   static_assert(sizeof(PairForce) == 4 * sizeof(double), "PairForce is four doubles");
   static_assert(sizeof(ContactView) == 7 * sizeof(double), "ContactView is seven doubles");
   const __m256d m = touch;

@@ -73,11 +73,11 @@ bool identical(const Run& a, const Run& b) {
     return false;
   for (std::size_t c = 0; c < a.contacts.size(); ++c) {
     const Contact &x = a.contacts[c], &y = b.contacts[c];
-    if (x.kind != y.kind || x.i != y.i || x.j != y.j || !same(x.nx, y.nx) || !same(x.ny, y.ny) ||
-        !same(x.cx, y.cx) || !same(x.cy, y.cy) || !same(x.overlap, y.overlap) ||
-        !same(x.normal_force, y.normal_force) || !same(x.tangential_force, y.tangential_force) ||
-        !same(x.fx, y.fx) || !same(x.fy, y.fy) || !same(x.tangential_displacement, y.tangential_displacement) ||
-        !same(x.lambda, y.lambda) || !same(x.overlap_history, y.overlap_history))
+    if (x.kind != y.kind || x.i != y.i || x.j != y.j || !same(x.nx, y.nx) || !same(x.ny, y.ny) || !same(x.cx, y.cx) ||
+        !same(x.cy, y.cy) || !same(x.overlap, y.overlap) || !same(x.normal_force, y.normal_force) ||
+        !same(x.tangential_force, y.tangential_force) || !same(x.fx, y.fx) || !same(x.fy, y.fy) ||
+        !same(x.tangential_displacement, y.tangential_displacement) || !same(x.lambda, y.lambda) ||
+        !same(x.overlap_history, y.overlap_history))
       return false;
   }
   for (std::size_t c = 0; c < a.histories.size(); ++c) {
@@ -98,7 +98,8 @@ void check_busy(const Run& r, double mu) {
       continue;
     }
     ++pairs;
-    if (std::fabs(c.tangential_force) >= mu * std::fabs(c.normal_force) * (1 - 1e-12) && c.normal_force != 0) ++slipping;
+    if (std::fabs(c.tangential_force) >= mu * std::fabs(c.normal_force) * (1 - 1e-12) && c.normal_force != 0)
+      ++slipping;
   }
   INFO("pair contacts " << pairs << ", slipping " << slipping << ", wall contacts " << walls << ", rebuilds "
                         << r.rebuilds);
@@ -253,8 +254,10 @@ TEST_CASE("md wide kernels: the AVX2 ellipse kernel gives the scalar bits on col
     int max_iterations;
     double tolerance;
     EllipseForce force;
-  } cases[] = {{60, 1e-6, EllipseForce::contact_normal},   {3, 1e-13, EllipseForce::contact_normal},
-               {60, 1e-6, EllipseForce::line_of_centres},  {2, 1e-9, EllipseForce::line_of_centres},
+  } cases[] = {{60, 1e-6, EllipseForce::contact_normal},
+               {3, 1e-13, EllipseForce::contact_normal},
+               {60, 1e-6, EllipseForce::line_of_centres},
+               {2, 1e-9, EllipseForce::line_of_centres},
                {60, 0.3, EllipseForce::contact_normal}};  // 0.3: lanes stop on the bracket width
   for (const auto& c : cases) {
     INFO("pw_max_iterations " << c.max_iterations << ", pw_tolerance " << c.tolerance << ", force "
@@ -273,7 +276,8 @@ TEST_CASE("md wide kernels: the AVX2 ellipse kernel gives the scalar bits on col
   CHECK(jumble_same_bits(o));
 }
 
-TEST_CASE("md wide kernels: the ellipse kernel's bits in a shaken box with 2 threads, rebuilds and other options", "[md]") {
+TEST_CASE("md wide kernels: the ellipse kernel's bits in a shaken box with 2 threads, rebuilds and other options",
+          "[md]") {
   const Material m;
   Options o;
   o.ellipse_force = EllipseForce::line_of_centres;
