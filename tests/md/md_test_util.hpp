@@ -55,7 +55,8 @@ inline void add_lattice(janssen::md::System& sys, std::size_t n, double half_wid
 // Bitwise equality of two arrays, and of the dynamic arrays of two particle sets (positions,
 // velocities, forces).
 inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  // empty vectors may hold no storage (data() null): memcmp must not see them
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 inline bool identical(const janssen::md::Particles& p, const janssen::md::Particles& q) {
   return same_bits(p.x, q.x) && same_bits(p.y, q.y) && same_bits(p.angle, q.angle) && same_bits(p.vx, q.vx) &&
